@@ -1,0 +1,47 @@
+"""Where exochain's model files and example-robot-data's robots live on this machine."""
+
+from __future__ import annotations
+
+import functools
+import importlib.resources
+import sys
+from pathlib import Path
+
+BUILTIN_MODELS = ("model1", "model2", "model3")
+
+
+@functools.cache
+def urdf_dir() -> Path:
+    """Return the folder of exochain's xacro sources and rendered URDFs.
+
+    An installed wheel carries it as package data (``exochain/urdf``, mapped at build time); an
+    editable install or a source checkout finds the top-level ``urdf/`` beside the package.
+    """
+    packaged = Path(str(importlib.resources.files("exochain"))) / "urdf"
+    if packaged.is_dir():
+        return packaged
+    return Path(__file__).resolve().parent.parent / "urdf"
+
+
+@functools.cache
+def example_robot_data_share() -> Path | None:
+    """Return the ``share`` folder that holds ``example-robot-data/robots``, if installed.
+
+    example-robot-data ships no Python module: its files lie under ``cmeel.prefix/share`` in
+    site-packages, which is also the folder that ``package://example-robot-data/...`` URIs need.
+    """
+    for entry in sys.path:
+        share = Path(entry) / "cmeel.prefix" / "share"
+        if (share / "example-robot-data" / "robots").is_dir():
+            return share
+    return None
+
+
+def package_dirs(extra: tuple[str | Path, ...] = ()) -> list[str]:
+    """Return the folders searched for ``package://`` URIs, the user's first."""
+    dirs = [str(Path(p)) for p in extra]
+    dirs.append(str(urdf_dir().parent))
+    share = example_robot_data_share()
+    if share is not None:
+        dirs.append(str(share))
+    return dirs

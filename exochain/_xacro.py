@@ -1,0 +1,67 @@
+"""Render xacro sources with the ``xacro`` package from PyPI (no ROS needed)."""
+
+from __future__ import annotations
+
+import re
+import xml.dom.minidom
+from pathlib import Path
+
+from exochain.errors import ModelError, ParameterError
+
+_ARG = re.compile(r"<xacro:arg\s+name=\"([^\"]+)\"\s+default=\"([^\"]*)\"")
+
+
+def declared_args(path: Path) -> dict[str, str]:
+    """Return the ``<xacro:arg>`` names of a xacro file and their default values."""
+    return dict(_ARG.findall(path.read_text(encoding="utf-8")))
+
+
+def render(path: Path, args: dict[str, object]) -> str:
+    """Render a xacro file to URDF text.
+
+    Args:
+        path: The ``.urdf.xacro`` file.
+        args: Values for its ``<xacro:arg>``; each name must be declared by the file.
+
+    Returns:
+        The URDF as text, with a fixed header (so that renders of the same arguments are
+        byte-identical wherever the file lies).
+
+    Raises:
+        ParameterError: An argument the file does not declare.
+        ModelError: xacro fails on the file.
+    """
+    import xacro
+
+    known = declared_args(path)
+    unknown = sorted(set(args) - set(known))
+    if unknown:
+        raise ParameterError(
+            f"unknown parameter {unknown[0]!r} for {path.name}; accepted: {', '.join(sorted(known))}"
+        )
+    mappings = {name: _format(value) for name, value in args.items()}
+    try:
+        doc = xacro.process_file(str(path), mappings=mappings)
+    except Exception as exc:  # xacro raises bare Exception subclasses of its own
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise ModelError(f"xacro failed on {path.name}: {first}") from exc
+    return _without_banner(doc)
+
+
+def _format(value: object) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
+def _without_banner(doc: xml.dom.minidom.Document) -> str:
+    # xacro's banner names the input path, which would make renders depend on the checkout.
+    for node in list(doc.childNodes):
+        if node.nodeType == node.COMMENT_NODE:
+            doc.removeChild(node)
+    body = doc.toprettyxml(indent="  ")
+    header = "<!-- Rendered by exochain from its xacro source; edit the .urdf.xacro, not this. -->\n"
+    first, rest = body.split("\n", 1)
+    return f"{first}\n{header}{rest}"

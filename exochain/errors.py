@@ -1,0 +1,30 @@
+"""The exochain exception hierarchy: one base class, one subclass per kind of failure."""
+
+from __future__ import annotations
+
+
+class ExochainError(Exception):
+    """Base class of every error exochain raises on purpose.
+
+    The message is one line that names the bad value and what is accepted.
+    """
+
+
+class ModelError(ExochainError):
+    """A model source cannot be found, parsed or rendered, or has non-physical values."""
+
+
+class ParameterError(ExochainError, ValueError):
+    """An argument has a bad value, shape or name."""
+
+
+class CoordinatesError(ExochainError):
+    """Paper coordinates were asked for a chain that has none (not planar)."""
+
+
+class SimulationDiverged(ExochainError):
+    """The state became non-finite or left the joint limits during a simulation."""
+
+
+class PlaybackError(ExochainError):
+    """A trajectory cannot be played back or written for this chain."""

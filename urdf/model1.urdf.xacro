@@ -1,0 +1,49 @@
+<?xml version="1.0"?>
+<!-- Model 1 of the paper (eqs 1-8): two one-link legs hanging from a horizontally sliding,
+     spring-mounted hip. Defaults: the paper's rule for a 75 kg, 1.75 m male (de Leva 1996):
+     base = head + arms + trunk (60.28 %), each leg = whole-leg mass (19.86 %) as a point mass at
+     the whole-leg length (thigh + shank + ankle height). -->
+<robot name="model1" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:arg name="m0" default="45.21"/>
+  <xacro:arg name="m1" default="14.895"/>
+  <xacro:arg name="m2" default="14.895"/>
+  <xacro:arg name="l1" default="0.929"/>
+  <xacro:arg name="l2" default="0.929"/>
+  <xacro:arg name="com1" default="1.0"/>
+  <xacro:arg name="com2" default="1.0"/>
+  <xacro:arg name="gyr1" default="0.0"/>
+  <xacro:arg name="gyr2" default="0.0"/>
+  <xacro:arg name="gyr_long" default="0.0"/>
+  <xacro:arg name="c_x" default="0.0"/>
+  <xacro:arg name="k0" default="0.0"/>
+  <xacro:arg name="k1" default="0.0"/>
+  <xacro:arg name="k2" default="0.0"/>
+  <xacro:arg name="link_damping" default="absolute"/>
+  <xacro:arg name="hip_width" default="0.2"/>
+
+  <xacro:include filename="macros/inertia.xacro"/>
+  <xacro:include filename="macros/materials.xacro"/>
+  <xacro:include filename="macros/bases.xacro"/>
+  <xacro:include filename="macros/legs.xacro"/>
+
+  <xacro:property name="mode" value="$(arg link_damping)"/>
+  <xacro:slider_base mass="$(arg m0)" damping="$(arg k0)" width="$(arg hip_width)"/>
+  <xacro:one_link_leg side="a" parent="hip" y="${$(arg hip_width) / 2}" mass="$(arg m1)"
+                      length="$(arg l1)" com="$(arg com1)" gyr="$(arg gyr1)" gyr_long="$(arg gyr_long)"
+                      damping="$(arg k1)" link_damping="${mode}" material="leg_a_blue"/>
+  <xacro:one_link_leg side="b" parent="hip" y="${-$(arg hip_width) / 2}" mass="$(arg m2)"
+                      length="$(arg l2)" com="$(arg com2)" gyr="$(arg gyr2)" gyr_long="$(arg gyr_long)"
+                      damping="$(arg k2)" link_damping="${mode}" material="leg_b_orange"/>
+
+  <!-- exochain's passive elements and coordinate names; other URDF parsers ignore this element. -->
+  <exochain>
+    <coordinate joint="base_x" name="x"/>
+    <coordinate joint="hip_a" name="phi1"/>
+    <coordinate joint="hip_b" name="phi2"/>
+    <spring joint="base_x" stiffness="$(arg c_x)"/>
+    <xacro:if value="${mode == 'absolute'}">
+      <absolute_damper joint="hip_a" coefficient="$(arg k1)"/>
+      <absolute_damper joint="hip_b" coefficient="$(arg k2)"/>
+    </xacro:if>
+  </exochain>
+</robot>
