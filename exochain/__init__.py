@@ -1,5 +1,6 @@
 """exochain: dynamics and synchronization of human-plus-exoskeleton kinematic chains."""
 
+from exochain._resources import BUILTIN_MODELS
 from exochain.chain import Chain
 from exochain.coordinates import PaperCoordinates
 from exochain.errors import (
@@ -16,6 +17,7 @@ from exochain.passive import Passive
 __version__ = "0.1.0"
 
 __all__ = [
+    "BUILTIN_MODELS",
     "Chain",
     "CoordinatesError",
     "ExochainError",

@@ -69,7 +69,9 @@ def paper_coordinates(
     data = model.createData()
     q0 = pin.neutral(model)
     pin.computeJointJacobians(model, data, q0)
-    jacobian = data.J  # world frame: angular part = axis of a revolute joint
+    # World frame: the angular part of a column is the axis of a revolute joint. eigenpy hands
+    # a 6x1 matrix back as a vector, hence the reshape.
+    jacobian = np.asarray(data.J).reshape(6, model.nv)
 
     joints = [(i, model.names[i]) for i in range(1, model.njoints)]
     for i, name in joints:

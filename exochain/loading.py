@@ -16,7 +16,7 @@ from exochain.passive import parse_passive
 
 # Arguments of the builtin models that must be positive, or non-negative, numbers.
 _POSITIVE = ("m1", "m2", "l1", "l2")
-_NON_NEGATIVE = ("m0", "J", "c_x", "c_y", "c_phi", "k0", "k1", "k2", "k_x", "k_y", "k_phi")
+_NON_NEGATIVE = ("m0", "J", "carriage_mass", "c_x", "c_y", "c_phi", "k0", "k1", "k2", "k_x", "k_y", "k_phi")
 _FRACTIONS = ("com1", "com2", "gyr1", "gyr2", "gyr_long")
 
 

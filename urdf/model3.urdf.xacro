@@ -26,6 +26,7 @@
   <xacro:arg name="k2" default="0.0"/>
   <xacro:arg name="link_damping" default="absolute"/>
   <xacro:arg name="hip_width" default="0.2"/>
+  <xacro:arg name="carriage_mass" default="0.0"/>
 
   <xacro:include filename="macros/inertia.xacro"/>
   <xacro:include filename="macros/materials.xacro"/>
@@ -34,7 +35,8 @@
 
   <xacro:property name="mode" value="$(arg link_damping)"/>
   <xacro:planar_base mass="$(arg m0)" inertia="$(arg J)" k_x="$(arg k_x)" k_y="$(arg k_y)"
-                     k_phi="$(arg k_phi)" width="$(arg hip_width)"/>
+                     k_phi="$(arg k_phi)" width="$(arg hip_width)"
+                     carriage_mass="$(arg carriage_mass)"/>
   <xacro:one_link_leg side="a" parent="hip" y="${$(arg hip_width) / 2}" mass="$(arg m1)"
                       length="$(arg l1)" com="$(arg com1)" gyr="$(arg gyr1)" gyr_long="$(arg gyr_long)"
                       damping="$(arg k1)" link_damping="${mode}" material="leg_a_blue"/>

@@ -11,7 +11,9 @@
     </visual>
   </xacro:macro>
 
-  <!-- Horizontally sliding hip (model 1 and 2): one prismatic joint `base_x`. -->
+  <!-- Horizontally sliding hip (model 1 and 2): one prismatic joint `base_x`. The hip never
+       turns, so its moment of inertia does not enter the dynamics; it is that of a 0.2 m
+       radius of gyration so that every parser (MuJoCo's too) sees a physical body. -->
   <xacro:macro name="slider_base" params="mass damping width">
     <link name="world"/>
     <joint name="base_x" type="prismatic">
@@ -23,14 +25,15 @@
       <dynamics damping="${damping}" friction="0"/>
     </joint>
     <link name="hip">
-      <xacro:body_inertial mass="${mass}" inertia="0"/>
+      <xacro:body_inertial mass="${mass}" inertia="${mass * 0.04}"/>
       <xacro:hip_visual width="${width}"/>
     </link>
   </xacro:macro>
 
-  <!-- Planar hip (model 3): x, y translation and rotation phi, in this order. The intermediate
-       links are massless, so the whole base mass m0 and inertia J sit on `hip`. -->
-  <xacro:macro name="planar_base" params="mass inertia k_x k_y k_phi width">
+  <!-- Planar hip (model 3): x, y translation and rotation phi, in this order. The carriages
+       between the joints carry `carriage_mass` each (the paper: 0, so the whole base mass m0 and
+       inertia J sit on `hip`; parsers that refuse massless moving bodies, MuJoCo's, need > 0). -->
+  <xacro:macro name="planar_base" params="mass inertia k_x k_y k_phi width carriage_mass">
     <link name="world"/>
     <joint name="base_x" type="prismatic">
       <parent link="world"/>
@@ -39,7 +42,9 @@
       <limit lower="-5" upper="5" effort="1e6" velocity="1e3"/>
       <dynamics damping="${k_x}" friction="0"/>
     </joint>
-    <xacro:massless_link name="base_x_link"/>
+    <link name="base_x_link">
+      <xacro:body_inertial mass="${carriage_mass}" inertia="${carriage_mass * 0.01}"/>
+    </link>
     <joint name="base_y" type="prismatic">
       <parent link="base_x_link"/>
       <child link="base_y_link"/>
@@ -47,7 +52,9 @@
       <limit lower="-5" upper="5" effort="1e6" velocity="1e3"/>
       <dynamics damping="${k_y}" friction="0"/>
     </joint>
-    <xacro:massless_link name="base_y_link"/>
+    <link name="base_y_link">
+      <xacro:body_inertial mass="${carriage_mass}" inertia="${carriage_mass * 0.01}"/>
+    </link>
     <joint name="base_phi" type="revolute">
       <parent link="base_y_link"/>
       <child link="hip"/>

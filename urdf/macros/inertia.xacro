@@ -26,8 +26,4 @@
     </inertial>
   </xacro:macro>
 
-  <!-- A link that carries nothing: the intermediate frames of a multi-DOF base. -->
-  <xacro:macro name="massless_link" params="name">
-    <link name="${name}"/>
-  </xacro:macro>
 </robot>

@@ -1,0 +1,431 @@
+"""Phase synchronization of two oscillating coordinates, e.g. two legs on a common moving base.
+
+Phases (unwrapped, rad; ``-pi/2`` at an upward mean crossing, ``q = mean`` and ``v > 0``):
+``state`` is ``atan2(-v / omega, q - mean)``; ``marker`` adds ``2 pi`` per upward mean crossing
+and is linear in between; ``hilbert`` is the angle of the analytic signal of the detrended q.
+
+Upward mean crossings must first leave a hysteresis band of half a standard deviation of q
+(0.35 of a sine's amplitude), so that noise up to about a tenth of the amplitude cannot fake a
+cycle, and are located by linear interpolation. The mean is taken over whole cycles, since a
+partial cycle biases it by up to ``A / (pi N)`` over N cycles and skews the state phase.
+
+:func:`analyze` classifies a pair over a window (default: the last third of the record, or its
+last period of the slower link if longer) from ``dphi = wrap(phase1 - phase2)``:
+
+- ``decayed`` if either link's half peak-to-peak in the window is below ``decay_fraction``
+  (5 %) of that over an equally long window at the start: a link at rest has no phase, and a
+  relative threshold suits any unit (rad, deg, m);
+- ``not synchronized`` if the locking value ``R = |<exp(i dphi)>|`` is below ``min_locking``
+  (0.9, a circular spread of about 26 deg), or if the mean phase rates drift apart by more than
+  ``tolerance_deg`` over the window (a slow drift keeps R high over a short window);
+- else ``in-phase``, ``anti-phase`` or ``locked`` (at another angle) from the circular mean of
+  dphi, within ``tolerance_deg`` (20 deg) of 0 or pi. R of the difference is used, never the
+  Kuramoto order parameter ``|cos(dphi / 2)|``, which is 0 for a perfect anti-phase lock.
+
+The time to synchronization is the last time dphi, smoothed by a one-period moving circular
+mean (against noise and the ripple of non-sinusoidal motion), leaves a band of
+``sync_band_deg`` (10 deg) around its final circular mean.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import asdict, dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from scipy.integrate import trapezoid
+from scipy.signal import detrend, hilbert, savgol_filter
+
+from exochain.errors import ParameterError
+
+FloatArray = NDArray[np.float64]
+
+METHODS = ("state", "marker", "hilbert")
+_HYSTERESIS = 0.5  # crossing band half-width, in standard deviations of q
+_MIN_CYCLES = 2  # full cycles a record must contain
+_MIN_SAMPLES = 8
+
+
+class SyncMode(str, enum.Enum):
+    """The synchronization mode of two oscillating coordinates."""
+
+    IN_PHASE = "in-phase"
+    ANTI_PHASE = "anti-phase"
+    LOCKED = "locked"
+    NOT_SYNCHRONIZED = "not synchronized"
+    DECAYED = "decayed"
+
+
+@dataclass(frozen=True)
+class SyncResult:
+    """The synchronization of two coordinates over an analysis window.
+
+    Attributes:
+        mode: The classification.
+        phase_difference_deg: Circular mean of ``phase1 - phase2`` in the window, deg, in
+            (-180, 180]; NaN (as are the locking value and frequencies) if decayed.
+        locking_value: ``R = |<exp(i dphi)>|`` over the window, in [0, 1].
+        time_to_sync_s: Seconds from ``t[0]`` until the smoothed phase difference stays in the
+            band around its final mean (or is first defined); None if not synchronized or
+            decayed, or if it is outside the band at the end.
+        frequency_hz: Mean phase rate of each link over the window, Hz.
+        amplitude: Half peak-to-peak of each link over the window, units of ``q``.
+        amplitude_ratio: ``amplitude[0] / amplitude[1]`` (NaN if link 2 is at rest).
+        method: The phase method, one of :data:`METHODS`.
+        window: (start, end) of the analysis window, s.
+    """
+
+    mode: SyncMode
+    phase_difference_deg: float
+    locking_value: float
+    time_to_sync_s: float | None
+    frequency_hz: tuple[float, float]
+    amplitude: tuple[float, float]
+    amplitude_ratio: float
+    method: str
+    window: tuple[float, float]
+
+    def to_dict(self) -> dict[str, Any]:
+        """Return the result as JSON-ready plain types: mode as its value, NaN as None."""
+
+        def plain(value: Any) -> Any:
+            if isinstance(value, tuple):
+                return [plain(item) for item in value]
+            return None if isinstance(value, float) and math.isnan(value) else value
+
+        return {**{k: plain(v) for k, v in asdict(self).items()}, "mode": self.mode.value}
+
+
+def _signal(t: ArrayLike, q: ArrayLike, name: str) -> tuple[FloatArray, FloatArray]:
+    """Check a time vector and a signal sampled on it; return them as float arrays."""
+    t_arr = np.asarray(t, dtype=float)
+    q_arr = np.asarray(q, dtype=float)
+    if t_arr.ndim != 1 or t_arr.size < _MIN_SAMPLES:
+        raise ParameterError(f"t has shape {t_arr.shape}; 1-D, {_MIN_SAMPLES}+ samples accepted")
+    if q_arr.shape != t_arr.shape:
+        raise ParameterError(
+            f"{name} has shape {q_arr.shape}; the shape of t {t_arr.shape} accepted"
+        )
+    for label, arr in (("t", t_arr), (name, q_arr)):
+        bad = np.count_nonzero(~np.isfinite(arr))
+        if bad:
+            raise ParameterError(f"{label} has {bad} non-finite values; finite values accepted")
+    if np.any(np.diff(t_arr) <= 0):
+        raise ParameterError("t is not strictly increasing; strictly increasing times accepted")
+    return t_arr, q_arr
+
+
+def _uniform_step(t: FloatArray, user: str) -> float:
+    """Return the sample step of t, which must be uniform (within 0.1 %)."""
+    steps = np.diff(t)
+    step = float(steps.mean())
+    if np.max(np.abs(steps - step)) > 1e-3 * step:
+        raise ParameterError(
+            f"t has steps from {steps.min():.6g} to {steps.max():.6g} s; {user} accepts "
+            "uniformly sampled t only (resample first)"
+        )
+    return step
+
+
+def _upward_crossings(t: FloatArray, x: FloatArray) -> FloatArray:
+    """Times where the centred signal x rises through zero after having left a hysteresis band."""
+    band = _HYSTERESIS * float(np.std(x))
+    side = np.where(x > band, 1, np.where(x < -band, -1, 0))
+    outside = np.flatnonzero(side)
+    rises = np.flatnonzero((side[outside[:-1]] == -1) & (side[outside[1:]] == 1))
+    first_above = outside[rises + 1]
+    # The last sign change before the band's top is reached; one exists since its bottom was left.
+    ups = np.flatnonzero((x[:-1] < 0) & (x[1:] >= 0)) + 1
+    k = ups[np.searchsorted(ups, first_above, side="right") - 1]
+    return t[k - 1] - x[k - 1] * (t[k] - t[k - 1]) / (x[k] - x[k - 1])
+
+
+def _centred_crossings(t: FloatArray, q: FloatArray, name: str) -> tuple[FloatArray, FloatArray]:
+    """Return q minus its mean over whole cycles, and its upward mean crossing times (s)."""
+    x = q - q.mean()
+    crossings = _upward_crossings(t, x)
+    if crossings.size > _MIN_CYCLES:
+        span = (t >= crossings[0]) & (t <= crossings[-1])
+        x = q - trapezoid(q[span], t[span]) / (t[span][-1] - t[span][0])
+        crossings = _upward_crossings(t, x)
+    if crossings.size <= _MIN_CYCLES:
+        raise ParameterError(
+            f"{name} completes {max(crossings.size - 1, 0)} full cycle(s) between upward mean "
+            f"crossings; at least {_MIN_CYCLES} are accepted (record too short or not oscillating)"
+        )
+    return x, crossings
+
+
+def _period(crossings: FloatArray) -> float:
+    return float((crossings[-1] - crossings[0]) / (crossings.size - 1))
+
+
+def _wrap(angles: ArrayLike) -> FloatArray:
+    """Wrap angles (rad) into (-pi, pi]."""
+    wrapped = np.pi - np.mod(np.pi - np.asarray(angles, dtype=float), 2 * np.pi)
+    # np.mod can round up to 2 pi for tiny negative arguments, which would give -pi.
+    return np.where(wrapped <= -np.pi, np.pi, wrapped)
+
+
+def state_phase(t: ArrayLike, q: ArrayLike, v: ArrayLike | None = None) -> FloatArray:
+    """State-space phase ``atan2(-v / omega, q - mean)``, unwrapped, rad, shape (n_t,).
+
+    Args:
+        t: (n_t,) strictly increasing times, s.
+        q: (n_t,) the oscillating coordinate (any unit), at least two full cycles.
+        v: (n_t,) its rate, units of q per s. If None, a cubic Savitzky-Golay derivative over a
+            quarter period (t must be uniform): it differentiates a sine to about 0.3 % while
+            averaging the noise that finite differences amplify by ``1 / dt``.
+
+    Raises:
+        ParameterError: Bad shapes or values, too short a record, non-uniform t without v.
+    """
+    t_arr, q_arr = _signal(t, q, "q")
+    x, crossings = _centred_crossings(t_arr, q_arr, "q")
+    period = _period(crossings)
+    if v is None:
+        step = _uniform_step(t_arr, "state_phase without v")
+        length = max(5, round(period / (4 * step)) | 1)
+        v_arr = savgol_filter(q_arr, length, 3, deriv=1, delta=step)
+    else:
+        v_arr = _signal(t_arr, v, "v")[1]
+    omega = 2 * np.pi / period
+    return np.unwrap(np.arctan2(-v_arr / omega, x))
+
+
+def marker_phase(t: ArrayLike, q: ArrayLike) -> FloatArray:
+    """Marker phase, ``-pi/2 + 2 pi k`` at the k-th upward mean crossing, linear in between.
+
+    Args:
+        t: (n_t,) strictly increasing times, s.
+        q: (n_t,) the oscillating coordinate, at least two full cycles.
+
+    Returns:
+        (n_t,) phase, rad; NaN before the first and after the last crossing.
+    """
+    t_arr, q_arr = _signal(t, q, "q")
+    crossings = _centred_crossings(t_arr, q_arr, "q")[1]
+    marks = -np.pi / 2 + 2 * np.pi * np.arange(crossings.size)
+    return np.interp(t_arr, crossings, marks, left=np.nan, right=np.nan)
+
+
+def hilbert_phase(t: ArrayLike, q: ArrayLike, *, trim: float = 0.1) -> FloatArray:
+    """Hilbert phase, the angle of the analytic signal of the linearly detrended q, unwrapped.
+
+    Args:
+        t: (n_t,) uniformly sampled times, s.
+        q: (n_t,) the oscillating coordinate.
+        trim: Fraction of the record, in [0, 0.5), set to NaN at each end, where the periodic
+            extension implied by the FFT distorts the phase for about a cycle.
+
+    Returns:
+        (n_t,) phase, rad; NaN over the trimmed edges.
+    """
+    t_arr, q_arr = _signal(t, q, "q")
+    if not 0 <= trim < 0.5:
+        raise ParameterError(f"trim={trim!r} is out of range; a fraction in [0, 0.5) is accepted")
+    _uniform_step(t_arr, "hilbert_phase")
+    phase = np.unwrap(np.angle(hilbert(detrend(q_arr))))
+    n_trim = round(trim * q_arr.size)
+    phase[:n_trim] = np.nan
+    phase[q_arr.size - n_trim :] = np.nan
+    return phase
+
+
+def phase_difference(phase1: ArrayLike, phase2: ArrayLike) -> FloatArray:
+    """Return ``wrap(phase1 - phase2)`` into (-pi, pi], rad; NaN where either phase is NaN."""
+    p1 = np.asarray(phase1, dtype=float)
+    p2 = np.asarray(phase2, dtype=float)
+    if p1.shape != p2.shape:
+        raise ParameterError(
+            f"phase2 has shape {p2.shape}; the shape of phase1 {p1.shape} accepted"
+        )
+    return _wrap(p1 - p2)
+
+
+def _resultant(angles: ArrayLike) -> complex:
+    """Mean of ``exp(i angle)`` over the finite angles."""
+    a = np.asarray(angles, dtype=float).ravel()
+    a = a[np.isfinite(a)]
+    if a.size == 0:
+        raise ParameterError("angles has no finite value; at least one finite angle accepted")
+    return complex(np.mean(np.exp(1j * a)))
+
+
+def circular_mean(angles: ArrayLike) -> float:
+    """Circular mean of angles (rad, non-finite ones ignored), in (-pi, pi].
+
+    Meaningless when :func:`locking_value` of the angles is near 0.
+    """
+    return float(_wrap(np.angle(_resultant(angles))))
+
+
+def locking_value(dphi: ArrayLike) -> float:
+    """Phase-locking value ``|<exp(i dphi)>|`` in [0, 1] of phase differences (rad, NaN ignored)."""
+    return abs(_resultant(dphi))
+
+
+def frequency(t: ArrayLike, q: ArrayLike) -> float:
+    """Mean frequency (Hz) from the upward mean crossings of q over times t (s)."""
+    t_arr, q_arr = _signal(t, q, "q")
+    return 1.0 / _period(_centred_crossings(t_arr, q_arr, "q")[1])
+
+
+def amplitude(t: ArrayLike, q: ArrayLike) -> float:
+    """Half peak-to-peak of q (units of q) over times t (s); noise inflates it by about 3 sigma."""
+    return float(np.ptp(_signal(t, q, "q")[1])) / 2
+
+
+def _window(
+    t: FloatArray, window: tuple[float, float] | None, period: float
+) -> tuple[float, float]:
+    """The analysis window (s): as given (checked), or the default."""
+    start, end = float(t[0]), float(t[-1])
+    if window is None:
+        return end - max((end - start) / 3, period), end
+    w0, w1 = (float(w) for w in window)
+    if not (start <= w0 < w1 <= end and w1 - w0 >= period):
+        raise ParameterError(
+            f"window={window!r} is invalid; a (start, end) inside [{start:.6g}, {end:.6g}] s "
+            f"spanning at least one period ({period:.6g} s) of the slower link is accepted"
+        )
+    return w0, w1
+
+
+def _time_to_sync(
+    t: FloatArray, dphi: FloatArray, mean: float, period: float, band: float
+) -> float | None:
+    """Seconds from t[0] until the one-period moving circular mean of dphi stays in the band."""
+    valid = np.isfinite(dphi)
+    z = np.where(valid, np.exp(1j * np.where(valid, dphi, 0.0)), 0.0)
+    z_sum = np.concatenate(([0.0], np.cumsum(z)))
+    n_invalid = np.concatenate(([0], np.cumsum(~valid)))
+    lo = np.searchsorted(t, t - period / 2, side="left")
+    hi = np.searchsorted(t, t + period / 2, side="right")
+    deviation = np.abs(_wrap(np.angle(z_sum[hi] - z_sum[lo]) - mean))
+    deviation[n_invalid[hi] > n_invalid[lo]] = np.nan
+    defined = np.flatnonzero(np.isfinite(deviation))
+    outside = np.flatnonzero(deviation > band)
+    if outside.size == 0:
+        return float(t[defined[0]] - t[0])
+    if outside[-1] >= defined[-1]:
+        return None
+    return float(t[outside[-1] + 1] - t[0])
+
+
+def _mode(
+    mean: float, locking: float, drift_deg: float, tolerance_deg: float, min_locking: float
+) -> SyncMode:
+    """Classify a non-decayed pair from its mean phase difference (rad) and locking value."""
+    tolerance = math.radians(tolerance_deg)
+    if locking < min_locking or drift_deg > tolerance_deg:
+        return SyncMode.NOT_SYNCHRONIZED
+    if abs(mean) < tolerance:
+        return SyncMode.IN_PHASE
+    if abs(float(_wrap(mean - np.pi))) < tolerance:
+        return SyncMode.ANTI_PHASE
+    return SyncMode.LOCKED
+
+
+def analyze(
+    t: ArrayLike,
+    q1: ArrayLike,
+    q2: ArrayLike,
+    *,
+    v1: ArrayLike | None = None,
+    v2: ArrayLike | None = None,
+    method: str = "state",
+    window: tuple[float, float] | None = None,
+    tolerance_deg: float = 20.0,
+    min_locking: float = 0.9,
+    decay_fraction: float = 0.05,
+    sync_band_deg: float = 10.0,
+    trim: float = 0.1,
+) -> SyncResult:
+    """Classify the synchronization of two coordinates (see the module notes for the rules).
+
+    Args:
+        t: (n_t,) strictly increasing times, s; uniform for ``hilbert`` and for ``state``
+            without velocities.
+        q1: (n_t,) coordinate of link 1 (e.g. an angle, rad), at least two full cycles.
+        q2: (n_t,) coordinate of link 2.
+        v1: (n_t,) rate of q1, used by ``state`` only; estimated if None.
+        v2: (n_t,) rate of q2, used by ``state`` only; estimated if None.
+        method: Phase method, one of :data:`METHODS`.
+        window: (start, end) analysis window, s, at least one period of the slower link.
+        tolerance_deg: Half-width of the in- and anti-phase bands and largest drift, deg, (0, 90].
+        min_locking: Smallest locking value of any locked mode, (0, 1].
+        decay_fraction: Amplitude fraction, [0, 1), below which a link has decayed.
+        sync_band_deg: Band around the final mean for the time to synchronization, deg.
+        trim: Edge fraction dropped by the ``hilbert`` method.
+
+    Raises:
+        ParameterError: Bad shapes or values, too short a record, an unknown method, or an
+            option or window out of range.
+    """
+    if method not in METHODS:
+        raise ParameterError(f"method={method!r} is unknown; one of {', '.join(METHODS)} accepted")
+    for name, value, ok, accepted in (
+        ("tolerance_deg", tolerance_deg, 0 < tolerance_deg <= 90, "(0, 90]"),
+        ("min_locking", min_locking, 0 < min_locking <= 1, "(0, 1]"),
+        ("decay_fraction", decay_fraction, 0 <= decay_fraction < 1, "[0, 1)"),
+        ("sync_band_deg", sync_band_deg, 0 < sync_band_deg <= 180, "(0, 180]"),
+    ):
+        if not ok:
+            raise ParameterError(
+                f"{name}={value!r} is out of range; a number in {accepted} accepted"
+            )
+    t_arr, x1 = _signal(t, q1, "q1")
+    x2 = _signal(t_arr, q2, "q2")[1]
+    v1_arr = None if v1 is None else _signal(t_arr, v1, "v1")[1]
+    v2_arr = None if v2 is None else _signal(t_arr, v2, "v2")[1]
+    # The slower link's period sets the shortest window and the smoothing of dphi.
+    period = max(_period(_centred_crossings(t_arr, x, n)[1]) for n, x in (("q1", x1), ("q2", x2)))
+    w0, w1 = _window(t_arr, window, period)
+    in_window = (t_arr >= w0) & (t_arr <= w1)
+    start = t_arr <= t_arr[0] + (w1 - w0)
+    amps = [float(np.ptp(x[in_window])) / 2 for x in (x1, x2)]
+    initial = [float(np.ptp(x[start])) / 2 for x in (x1, x2)]
+
+    mean = locking = math.nan
+    rates_hz = [math.nan, math.nan]
+    time_to_sync = None
+    if any(a < decay_fraction * a0 for a, a0 in zip(amps, initial, strict=True)):
+        # A link at rest has no phase (nor crossings, hence marker phases, late in the record).
+        mode = SyncMode.DECAYED
+    else:
+        if method == "state":
+            phases = [state_phase(t_arr, x1, v1_arr), state_phase(t_arr, x2, v2_arr)]
+        elif method == "marker":
+            phases = [marker_phase(t_arr, x) for x in (x1, x2)]
+        else:
+            phases = [hilbert_phase(t_arr, x, trim=trim) for x in (x1, x2)]
+        dphi = phase_difference(*phases)
+        selected = in_window & np.isfinite(dphi)
+        if np.count_nonzero(selected) < 2:
+            raise ParameterError(
+                f"window=({w0:.6g}, {w1:.6g}) s has no samples where the {method!r} phase is "
+                "defined; a window away from the undefined edges is accepted"
+            )
+        mean = circular_mean(dphi[selected])
+        locking = locking_value(dphi[selected])
+        rates_hz = [np.polyfit(t_arr[selected], p[selected], 1)[0] / (2 * np.pi) for p in phases]
+        drift_deg = 360.0 * abs(rates_hz[0] - rates_hz[1]) * (w1 - w0)
+        mode = _mode(mean, locking, drift_deg, tolerance_deg, min_locking)
+        if mode is not SyncMode.NOT_SYNCHRONIZED:
+            band = math.radians(sync_band_deg)
+            time_to_sync = _time_to_sync(t_arr, dphi, mean, period, band)
+    return SyncResult(
+        mode=mode,
+        phase_difference_deg=math.degrees(mean),
+        locking_value=locking,
+        time_to_sync_s=time_to_sync,
+        frequency_hz=(float(rates_hz[0]), float(rates_hz[1])),
+        amplitude=(amps[0], amps[1]),
+        amplitude_ratio=amps[0] / amps[1] if amps[1] > 0 else math.nan,
+        method=method,
+        window=(w0, w1),
+    )

@@ -1,0 +1,76 @@
+"""Shared fixtures: tiny inline URDFs for unit tests, seeded random states."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+# A single point-mass pendulum on a fixed pivot: the smallest chain with paper coordinates.
+PENDULUM_URDF = """<?xml version="1.0"?>
+<robot name="pendulum">
+  <link name="world"/>
+  <joint name="pivot" type="revolute">
+    <parent link="world"/><child link="bob"/>
+    <axis xyz="0 -1 0"/>
+    <limit lower="-6.3" upper="6.3" effort="100" velocity="100"/>
+    <dynamics damping="0.3"/>
+  </joint>
+  <link name="bob">
+    <inertial><origin xyz="0 0 -0.8"/><mass value="2.0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>
+  </link>
+</robot>
+"""
+
+# Two revolute joints about different axes: no paper coordinates.
+NON_PLANAR_URDF = """<?xml version="1.0"?>
+<robot name="gimbal">
+  <link name="world"/>
+  <joint name="yaw" type="revolute">
+    <parent link="world"/><child link="l1"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/>
+  </joint>
+  <link name="l1"><inertial><mass value="1"/>
+    <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <joint name="pitch" type="revolute">
+    <parent link="l1"/><child link="l2"/><axis xyz="0 1 0"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/>
+  </joint>
+  <link name="l2"><inertial><origin xyz="0 0 -0.5"/><mass value="1"/>
+    <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+</robot>
+"""
+
+# A slider mounted on a swinging link: planar, but no linear map to base coordinates.
+SLIDER_ON_PENDULUM_URDF = """<?xml version="1.0"?>
+<robot name="slider_on_pendulum">
+  <link name="world"/>
+  <joint name="swing" type="revolute">
+    <parent link="world"/><child link="arm"/><axis xyz="0 -1 0"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/>
+  </joint>
+  <link name="arm"><inertial><origin xyz="0 0 -0.5"/><mass value="1"/>
+    <inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <joint name="slide" type="prismatic">
+    <parent link="arm"/><child link="carriage"/><axis xyz="0 0 -1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <link name="carriage"><inertial><mass value="0.5"/>
+    <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+</robot>
+"""
+
+# Distributed segments (com < 1, gyr > 0) as MuJoCo needs: it refuses point masses that move.
+DISTRIBUTED = {"com1": 0.45, "com2": 0.43, "gyr1": 0.3, "gyr2": 0.28, "gyr_long": 0.1}
+
+
+@pytest.fixture
+def rng() -> np.random.Generator:
+    return np.random.default_rng(20261213)
+
+
+def random_states(
+    rng: np.random.Generator, n: int, count: int = 20
+) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Return ``count`` (q, v) pairs, angles in [-1.5, 1.5] rad, rates in [-3, 3] rad/s."""
+    return [(rng.uniform(-1.5, 1.5, n), rng.uniform(-3.0, 3.0, n)) for _ in range(count)]
