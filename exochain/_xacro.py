@@ -36,10 +36,11 @@ def render(path: Path, args: dict[str, object]) -> str:
     known = declared_args(path)
     unknown = sorted(set(args) - set(known))
     if unknown:
+        accepted = ", ".join(sorted(known))
         raise ParameterError(
-            f"unknown parameter {unknown[0]!r} for {path.name}; accepted: {', '.join(sorted(known))}"
+            f"unknown parameter {unknown[0]!r} for {path.name}; accepted: {accepted}"
         )
-    mappings = {name: _format(value) for name, value in args.items()}
+    mappings = {name: format_value(value) for name, value in args.items()}
     try:
         doc = xacro.process_file(str(path), mappings=mappings)
     except Exception as exc:  # xacro raises bare Exception subclasses of its own
@@ -48,7 +49,8 @@ def render(path: Path, args: dict[str, object]) -> str:
     return _without_banner(doc)
 
 
-def _format(value: object) -> str:
+def format_value(value: object) -> str:
+    """Return a xacro argument value as text (floats exactly, booleans as xacro spells them)."""
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):
@@ -62,6 +64,8 @@ def _without_banner(doc: xml.dom.minidom.Document) -> str:
         if node.nodeType == node.COMMENT_NODE:
             doc.removeChild(node)
     body = doc.toprettyxml(indent="  ")
-    header = "<!-- Rendered by exochain from its xacro source; edit the .urdf.xacro, not this. -->\n"
+    header = (
+        "<!-- Rendered by exochain from its xacro source; edit the .urdf.xacro, not this. -->\n"
+    )
     first, rest = body.split("\n", 1)
     return f"{first}\n{header}{rest}"

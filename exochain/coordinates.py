@@ -37,6 +37,7 @@ class PaperCoordinates:
         normal: (3,) the profile normal ``n`` (counterclockwise rotations are about it).
         horizontal: (3,) the profile view's horizontal axis ``h`` (world).
         vertical: (3,) the profile view's upward axis ``u`` (world).
+        is_angle: Per coordinate, whether it is an angle (revolute) or a base translation.
     """
 
     names: tuple[str, ...]
@@ -45,6 +46,7 @@ class PaperCoordinates:
     normal: np.ndarray
     horizontal: np.ndarray
     vertical: np.ndarray
+    is_angle: tuple[bool, ...]
 
 
 def paper_coordinates(
@@ -120,6 +122,7 @@ def paper_coordinates(
         normal=_frozen(normal),
         horizontal=_frozen(horizontal),
         vertical=_frozen(vertical),
+        is_angle=tuple(model.idx_vs[i] in {model.idx_vs[j] for j in revolute} for i, _ in joints),
     )
 
 

@@ -86,4 +86,3 @@ def coriolis_matrix(
     qj, vj = _joint_state(chain, q, v, coords)
     C = pin.computeCoriolisMatrix(chain.model, chain.data, qj, vj)
     return _to_coords(chain, np.array(C), coords, square=True)
-

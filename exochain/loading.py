@@ -16,7 +16,20 @@ from exochain.passive import parse_passive
 
 # Arguments of the builtin models that must be positive, or non-negative, numbers.
 _POSITIVE = ("m1", "m2", "l1", "l2")
-_NON_NEGATIVE = ("m0", "J", "carriage_mass", "c_x", "c_y", "c_phi", "k0", "k1", "k2", "k_x", "k_y", "k_phi")
+_NON_NEGATIVE = (
+    "m0",
+    "J",
+    "carriage_mass",
+    "c_x",
+    "c_y",
+    "c_phi",
+    "k0",
+    "k1",
+    "k2",
+    "k_x",
+    "k_y",
+    "k_phi",
+)
 _FRACTIONS = ("com1", "com2", "gyr1", "gyr2", "gyr_long")
 
 
@@ -87,7 +100,7 @@ def _render(path: Path, params: dict[str, object]) -> str:
 
 def _with_defaults(path: Path, params: dict[str, object]) -> dict[str, str]:
     values = _xacro.declared_args(path)
-    values.update({k: _xacro._format(v) for k, v in params.items()})
+    values.update({k: _xacro.format_value(v) for k, v in params.items()})
     return values
 
 
@@ -147,7 +160,9 @@ def build_chain(
             model, urdf, pin.GeometryType.VISUAL, package_dirs=_resources.package_dirs(package_dirs)
         )
     except (RuntimeError, ValueError) as exc:
-        raise ModelError(f"cannot load the visual geometry of {source}: {_first_line(exc)}") from None
+        raise ModelError(
+            f"cannot load the visual geometry of {source}: {_first_line(exc)}"
+        ) from None
     passive = parse_passive(urdf, list(model.names[1:]), np.array(model.damping))
     return Chain(
         name=model.name,
@@ -165,7 +180,9 @@ def _check_inertias(model: pin.Model, source: str) -> None:
         inertia = model.inertias[joint]
         body = model.names[joint]
         if not (inertia.mass >= 0 and np.isfinite(inertia.mass)):
-            raise ModelError(f"{source}: body of joint {body!r} has mass {inertia.mass}; accepted: >= 0")
+            raise ModelError(
+                f"{source}: body of joint {body!r} has mass {inertia.mass}; accepted: >= 0"
+            )
         eig = np.linalg.eigvalsh(inertia.inertia)
         scale = max(1.0, float(np.max(np.abs(eig))))
         if eig[0] < -1e-12 * scale or eig[2] > eig[0] + eig[1] + 1e-12 * scale:

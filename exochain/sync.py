@@ -1,30 +1,26 @@
 """Phase synchronization of two oscillating coordinates, e.g. two legs on a common moving base.
 
-Phases (unwrapped, rad; ``-pi/2`` at an upward mean crossing, ``q = mean`` and ``v > 0``):
-``state`` is ``atan2(-v / omega, q - mean)``; ``marker`` adds ``2 pi`` per upward mean crossing
-and is linear in between; ``hilbert`` is the angle of the analytic signal of the detrended q.
+Phases are unwrapped, in rad, ``-pi/2`` at an upward mean crossing (``q = mean``, ``v > 0``):
+``state`` is ``atan2(-v / omega, q - mean)``, ``marker`` adds ``2 pi`` per upward crossing and
+is linear in between, ``hilbert`` is the angle of the analytic signal of the detrended q.
+Crossings count only after q has left a band of half its standard deviation (0.35 of a sine's
+amplitude), so noise up to a tenth of the amplitude rarely fakes a cycle. The mean is taken over
+whole cycles: over N cycles plus a part it is biased by up to ``A / (pi N)``.
 
-Upward mean crossings must first leave a hysteresis band of half a standard deviation of q
-(0.35 of a sine's amplitude), so that noise up to about a tenth of the amplitude cannot fake a
-cycle, and are located by linear interpolation. The mean is taken over whole cycles, since a
-partial cycle biases it by up to ``A / (pi N)`` over N cycles and skews the state phase.
-
-:func:`analyze` classifies a pair over a window (default: the last third of the record, or its
+:func:`analyze` classifies a pair over a window (default: the last third of the record, or the
 last period of the slower link if longer) from ``dphi = wrap(phase1 - phase2)``:
 
-- ``decayed`` if either link's half peak-to-peak in the window is below ``decay_fraction``
-  (5 %) of that over an equally long window at the start: a link at rest has no phase, and a
-  relative threshold suits any unit (rad, deg, m);
-- ``not synchronized`` if the locking value ``R = |<exp(i dphi)>|`` is below ``min_locking``
-  (0.9, a circular spread of about 26 deg), or if the mean phase rates drift apart by more than
-  ``tolerance_deg`` over the window (a slow drift keeps R high over a short window);
-- else ``in-phase``, ``anti-phase`` or ``locked`` (at another angle) from the circular mean of
+- ``decayed`` if either link's half peak-to-peak in the window is below ``decay_fraction`` (5 %)
+  of that in an equally long window at the start (relative, so it suits rad, deg or m);
+- ``not synchronized`` if ``R = |<exp(i dphi)>|`` is below ``min_locking`` (0.9: a circular
+  spread of about 26 deg), or if the phase rates drift apart by more than ``tolerance_deg``
+  over the window (a slow drift keeps R high over a short window);
+- else ``in-phase``, ``anti-phase`` or ``locked`` (at another angle) by the circular mean of
   dphi, within ``tolerance_deg`` (20 deg) of 0 or pi. R of the difference is used, never the
   Kuramoto order parameter ``|cos(dphi / 2)|``, which is 0 for a perfect anti-phase lock.
 
-The time to synchronization is the last time dphi, smoothed by a one-period moving circular
-mean (against noise and the ripple of non-sinusoidal motion), leaves a band of
-``sync_band_deg`` (10 deg) around its final circular mean.
+The time to synchronization is the last time dphi, smoothed over one period (against noise and
+the ripple of non-sinusoidal motion), leaves ``sync_band_deg`` (10 deg) of its final mean.
 """
 
 from __future__ import annotations
@@ -46,7 +42,6 @@ FloatArray = NDArray[np.float64]
 METHODS = ("state", "marker", "hilbert")
 _HYSTERESIS = 0.5  # crossing band half-width, in standard deviations of q
 _MIN_CYCLES = 2  # full cycles a record must contain
-_MIN_SAMPLES = 8
 
 
 class SyncMode(str, enum.Enum):
@@ -64,13 +59,12 @@ class SyncResult:
     """The synchronization of two coordinates over an analysis window.
 
     Attributes:
-        mode: The classification.
+        mode: The classification (see the module notes).
         phase_difference_deg: Circular mean of ``phase1 - phase2`` in the window, deg, in
             (-180, 180]; NaN (as are the locking value and frequencies) if decayed.
         locking_value: ``R = |<exp(i dphi)>|`` over the window, in [0, 1].
         time_to_sync_s: Seconds from ``t[0]`` until the smoothed phase difference stays in the
-            band around its final mean (or is first defined); None if not synchronized or
-            decayed, or if it is outside the band at the end.
+            band around its final mean (or is first defined); None if not locked at the end.
         frequency_hz: Mean phase rate of each link over the window, Hz.
         amplitude: Half peak-to-peak of each link over the window, units of ``q``.
         amplitude_ratio: ``amplitude[0] / amplitude[1]`` (NaN if link 2 is at rest).
@@ -103,16 +97,13 @@ def _signal(t: ArrayLike, q: ArrayLike, name: str) -> tuple[FloatArray, FloatArr
     """Check a time vector and a signal sampled on it; return them as float arrays."""
     t_arr = np.asarray(t, dtype=float)
     q_arr = np.asarray(q, dtype=float)
-    if t_arr.ndim != 1 or t_arr.size < _MIN_SAMPLES:
-        raise ParameterError(f"t has shape {t_arr.shape}; 1-D, {_MIN_SAMPLES}+ samples accepted")
+    if t_arr.ndim != 1 or t_arr.size < 8:
+        raise ParameterError(f"t has shape {t_arr.shape}; 1-D with 8+ samples accepted")
     if q_arr.shape != t_arr.shape:
-        raise ParameterError(
-            f"{name} has shape {q_arr.shape}; the shape of t {t_arr.shape} accepted"
-        )
+        raise ParameterError(f"{name} has shape {q_arr.shape}; t's shape {t_arr.shape} accepted")
     for label, arr in (("t", t_arr), (name, q_arr)):
-        bad = np.count_nonzero(~np.isfinite(arr))
-        if bad:
-            raise ParameterError(f"{label} has {bad} non-finite values; finite values accepted")
+        if not np.all(np.isfinite(arr)):
+            raise ParameterError(f"{label} has non-finite values; finite values accepted")
     if np.any(np.diff(t_arr) <= 0):
         raise ParameterError("t is not strictly increasing; strictly increasing times accepted")
     return t_arr, q_arr
@@ -123,10 +114,7 @@ def _uniform_step(t: FloatArray, user: str) -> float:
     steps = np.diff(t)
     step = float(steps.mean())
     if np.max(np.abs(steps - step)) > 1e-3 * step:
-        raise ParameterError(
-            f"t has steps from {steps.min():.6g} to {steps.max():.6g} s; {user} accepts "
-            "uniformly sampled t only (resample first)"
-        )
+        raise ParameterError(f"t is not uniformly sampled; {user} accepts uniform t only")
     return step
 
 
@@ -152,15 +140,9 @@ def _centred_crossings(t: FloatArray, q: FloatArray, name: str) -> tuple[FloatAr
         x = q - trapezoid(q[span], t[span]) / (t[span][-1] - t[span][0])
         crossings = _upward_crossings(t, x)
     if crossings.size <= _MIN_CYCLES:
-        raise ParameterError(
-            f"{name} completes {max(crossings.size - 1, 0)} full cycle(s) between upward mean "
-            f"crossings; at least {_MIN_CYCLES} are accepted (record too short or not oscillating)"
-        )
+        cycles = max(crossings.size - 1, 0)
+        raise ParameterError(f"{name} has {cycles} full cycle(s); at least {_MIN_CYCLES} accepted")
     return x, crossings
-
-
-def _period(crossings: FloatArray) -> float:
-    return float((crossings[-1] - crossings[0]) / (crossings.size - 1))
 
 
 def _wrap(angles: ArrayLike) -> FloatArray:
@@ -185,15 +167,14 @@ def state_phase(t: ArrayLike, q: ArrayLike, v: ArrayLike | None = None) -> Float
     """
     t_arr, q_arr = _signal(t, q, "q")
     x, crossings = _centred_crossings(t_arr, q_arr, "q")
-    period = _period(crossings)
+    period = float(np.diff(crossings).mean())
     if v is None:
         step = _uniform_step(t_arr, "state_phase without v")
         length = max(5, round(period / (4 * step)) | 1)
         v_arr = savgol_filter(q_arr, length, 3, deriv=1, delta=step)
     else:
         v_arr = _signal(t_arr, v, "v")[1]
-    omega = 2 * np.pi / period
-    return np.unwrap(np.arctan2(-v_arr / omega, x))
+    return np.unwrap(np.arctan2(-v_arr * period / (2 * np.pi), x))
 
 
 def marker_phase(t: ArrayLike, q: ArrayLike) -> FloatArray:
@@ -230,8 +211,7 @@ def hilbert_phase(t: ArrayLike, q: ArrayLike, *, trim: float = 0.1) -> FloatArra
     _uniform_step(t_arr, "hilbert_phase")
     phase = np.unwrap(np.angle(hilbert(detrend(q_arr))))
     n_trim = round(trim * q_arr.size)
-    phase[:n_trim] = np.nan
-    phase[q_arr.size - n_trim :] = np.nan
+    phase[:n_trim] = phase[q_arr.size - n_trim :] = np.nan
     return phase
 
 
@@ -240,9 +220,7 @@ def phase_difference(phase1: ArrayLike, phase2: ArrayLike) -> FloatArray:
     p1 = np.asarray(phase1, dtype=float)
     p2 = np.asarray(phase2, dtype=float)
     if p1.shape != p2.shape:
-        raise ParameterError(
-            f"phase2 has shape {p2.shape}; the shape of phase1 {p1.shape} accepted"
-        )
+        raise ParameterError(f"phase2 has shape {p2.shape}; phase1's {p1.shape} accepted")
     return _wrap(p1 - p2)
 
 
@@ -256,10 +234,7 @@ def _resultant(angles: ArrayLike) -> complex:
 
 
 def circular_mean(angles: ArrayLike) -> float:
-    """Circular mean of angles (rad, non-finite ones ignored), in (-pi, pi].
-
-    Meaningless when :func:`locking_value` of the angles is near 0.
-    """
+    """Circular mean (rad, in (-pi, pi]) of angles (rad, NaN ignored); arbitrary if R is near 0."""
     return float(_wrap(np.angle(_resultant(angles))))
 
 
@@ -271,7 +246,7 @@ def locking_value(dphi: ArrayLike) -> float:
 def frequency(t: ArrayLike, q: ArrayLike) -> float:
     """Mean frequency (Hz) from the upward mean crossings of q over times t (s)."""
     t_arr, q_arr = _signal(t, q, "q")
-    return 1.0 / _period(_centred_crossings(t_arr, q_arr, "q")[1])
+    return 1.0 / float(np.diff(_centred_crossings(t_arr, q_arr, "q")[1]).mean())
 
 
 def amplitude(t: ArrayLike, q: ArrayLike) -> float:
@@ -288,10 +263,8 @@ def _window(
         return end - max((end - start) / 3, period), end
     w0, w1 = (float(w) for w in window)
     if not (start <= w0 < w1 <= end and w1 - w0 >= period):
-        raise ParameterError(
-            f"window={window!r} is invalid; a (start, end) inside [{start:.6g}, {end:.6g}] s "
-            f"spanning at least one period ({period:.6g} s) of the slower link is accepted"
-        )
+        accepted = f"(start, end) in [{start:.6g}, {end:.6g}] s, at least {period:.6g} s long"
+        raise ParameterError(f"window={window!r} is invalid; {accepted} accepted")
     return w0, w1
 
 
@@ -363,8 +336,7 @@ def analyze(
         trim: Edge fraction dropped by the ``hilbert`` method.
 
     Raises:
-        ParameterError: Bad shapes or values, too short a record, an unknown method, or an
-            option or window out of range.
+        ParameterError: Bad shapes or values, too short a record, an unknown method or option.
     """
     if method not in METHODS:
         raise ParameterError(f"method={method!r} is unknown; one of {', '.join(METHODS)} accepted")
@@ -375,15 +347,14 @@ def analyze(
         ("sync_band_deg", sync_band_deg, 0 < sync_band_deg <= 180, "(0, 180]"),
     ):
         if not ok:
-            raise ParameterError(
-                f"{name}={value!r} is out of range; a number in {accepted} accepted"
-            )
+            raise ParameterError(f"{name}={value!r} is out of range; {accepted} accepted")
     t_arr, x1 = _signal(t, q1, "q1")
     x2 = _signal(t_arr, q2, "q2")[1]
     v1_arr = None if v1 is None else _signal(t_arr, v1, "v1")[1]
     v2_arr = None if v2 is None else _signal(t_arr, v2, "v2")[1]
     # The slower link's period sets the shortest window and the smoothing of dphi.
-    period = max(_period(_centred_crossings(t_arr, x, n)[1]) for n, x in (("q1", x1), ("q2", x2)))
+    cycles = [np.diff(_centred_crossings(t_arr, x, n)[1]) for n, x in (("q1", x1), ("q2", x2))]
+    period = max(float(c.mean()) for c in cycles)
     w0, w1 = _window(t_arr, window, period)
     in_window = (t_arr >= w0) & (t_arr <= w1)
     start = t_arr <= t_arr[0] + (w1 - w0)
@@ -406,10 +377,8 @@ def analyze(
         dphi = phase_difference(*phases)
         selected = in_window & np.isfinite(dphi)
         if np.count_nonzero(selected) < 2:
-            raise ParameterError(
-                f"window=({w0:.6g}, {w1:.6g}) s has no samples where the {method!r} phase is "
-                "defined; a window away from the undefined edges is accepted"
-            )
+            msg = f"window=({w0:.6g}, {w1:.6g}) s has no defined {method!r} phase"
+            raise ParameterError(f"{msg}; a window away from the undefined edges accepted")
         mean = circular_mean(dphi[selected])
         locking = locking_value(dphi[selected])
         rates_hz = [np.polyfit(t_arr[selected], p[selected], 1)[0] / (2 * np.pi) for p in phases]

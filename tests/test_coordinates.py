@@ -45,11 +45,18 @@ def test_model2_angles_are_absolute(rng: np.random.Generator) -> None:
     for p, _ in random_states(rng, 5):
         x, phi1, phi2, phi3, phi4 = p
         q = chain.from_paper(p)
-        for thigh, shank, a, b in (("thigh_a", "shank_a", phi1, phi2), ("thigh_b", "shank_b", phi3, phi4)):
+        for thigh, shank, a, b in (
+            ("thigh_a", "shank_a", phi1, phi2),
+            ("thigh_b", "shank_b", phi3, phi4),
+        ):
             knee = np.array([-x + l1 * np.sin(a), -l1 * np.cos(a)])
             foot = knee + l2 * np.array([np.sin(b), -np.cos(b)])
-            np.testing.assert_allclose(_world_xz(chain, q, thigh, np.array([0, 0, -l1])), knee, atol=1e-14)
-            np.testing.assert_allclose(_world_xz(chain, q, shank, np.array([0, 0, -l2])), foot, atol=1e-14)
+            np.testing.assert_allclose(
+                _world_xz(chain, q, thigh, np.array([0, 0, -l1])), knee, atol=1e-14
+            )
+            np.testing.assert_allclose(
+                _world_xz(chain, q, shank, np.array([0, 0, -l2])), foot, atol=1e-14
+            )
 
 
 def test_model3_positions_follow_eq_14(rng: np.random.Generator) -> None:

@@ -24,7 +24,11 @@ def test_paper_coordinates_match_the_sympy_lagrange_derivation(
     name: str, segments: str, rng: np.random.Generator
 ) -> None:
     params, reference_model = CASES[name]
-    extra = {k: v for k, v in DISTRIBUTED.items() if k != "gyr_long"} if segments == "distributed" else {}
+    extra = (
+        {k: v for k, v in DISTRIBUTED.items() if k != "gyr_long"}
+        if segments == "distributed"
+        else {}
+    )
     chain = load_model(name, **params, **extra)
     reference = reference_model(**params, **extra, g=9.81)
     for p, pv in random_states(rng, chain.nv, count=20):
@@ -39,8 +43,12 @@ def test_paper_coordinates_match_the_sympy_lagrange_derivation(
 
 
 @pytest.mark.parametrize("name", list(CASES))
-def test_distributed_models_match_mujoco_on_the_same_urdf(name: str, rng: np.random.Generator) -> None:
-    mujoco = pytest.importorskip("mujoco", reason="mujoco is a test dependency (pip install -e .[test])")
+def test_distributed_models_match_mujoco_on_the_same_urdf(
+    name: str, rng: np.random.Generator
+) -> None:
+    mujoco = pytest.importorskip(
+        "mujoco", reason="mujoco is a test dependency (pip install -e .[test])"
+    )
     extra = {"carriage_mass": 0.7} if name == "model3" else {}
     chain = load_model(name, **CASES[name][0], **DISTRIBUTED, **extra)
     model = mujoco.MjModel.from_xml_string(chain.urdf)
@@ -65,18 +73,25 @@ def test_mechanics_identities(name: str, coords: str, rng: np.random.Generator) 
         assert np.linalg.eigvalsh(A)[0] > 0
         C = coriolis_matrix(chain, q, v, coords=coords)
         np.testing.assert_allclose(
-            C @ v + gravity(chain, q, coords=coords), bias(chain, q, v, coords=coords),
-            rtol=1e-12, atol=1e-11,
+            C @ v + gravity(chain, q, coords=coords),
+            bias(chain, q, v, coords=coords),
+            rtol=1e-12,
+            atol=1e-11,
         )
         # dA/dt along the flow by a central difference: independent of Pinocchio's C.
         eps = 1e-6
-        dA = (mass_matrix(chain, q + eps * v, coords=coords) - mass_matrix(chain, q - eps * v, coords=coords)) / (2 * eps)
+        dA = (
+            mass_matrix(chain, q + eps * v, coords=coords)
+            - mass_matrix(chain, q - eps * v, coords=coords)
+        ) / (2 * eps)
         skew = dA - 2 * C
         np.testing.assert_allclose(skew, -skew.T, rtol=0, atol=1e-7)
 
 
 @pytest.mark.parametrize("name", list(CASES))
-def test_paper_terms_are_the_exact_transform_of_joint_terms(name: str, rng: np.random.Generator) -> None:
+def test_paper_terms_are_the_exact_transform_of_joint_terms(
+    name: str, rng: np.random.Generator
+) -> None:
     chain = load_model(name, **CASES[name][0])
     T_inv = chain.paper.T_inv
     for p, pv in random_states(rng, chain.nv, count=5):
@@ -84,6 +99,8 @@ def test_paper_terms_are_the_exact_transform_of_joint_terms(name: str, rng: np.r
         a = rng.normal(size=chain.nv)
         # Same virtual power: Q_p . p' = Q . q' for Q = M a + h.
         Q = mass_matrix(chain, q) @ a + bias(chain, q, v)
-        Q_p = mass_matrix(chain, p, coords="paper") @ chain.to_paper(a) + bias(chain, p, pv, coords="paper")
+        Q_p = mass_matrix(chain, p, coords="paper") @ chain.to_paper(a) + bias(
+            chain, p, pv, coords="paper"
+        )
         np.testing.assert_allclose(Q_p @ pv, Q @ v, rtol=1e-12, atol=1e-10)
         np.testing.assert_allclose(Q_p, T_inv.T @ Q, rtol=1e-12, atol=1e-10)

@@ -132,14 +132,14 @@ def test_non_physical_inertia_is_refused() -> None:
         'ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"',
         'ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.5"',
     )
-    with pytest.raises(ModelError, match="joint .pivot. has a non-physical inertia"):
+    with pytest.raises(ModelError, match=r"joint .pivot. has a non-physical inertia"):
         load_model(bad)
 
 
 def test_plain_urdf_takes_no_parameters(tmp_path: Path) -> None:
     path = tmp_path / "p.urdf"
     path.write_text(PENDULUM_URDF)
-    with pytest.raises(ParameterError, match="use a .urdf.xacro for parameters"):
+    with pytest.raises(ParameterError, match=r"use a \.urdf\.xacro for parameters"):
         load_model(path, m1=2.0)
 
 
