@@ -4,8 +4,9 @@ Phases are unwrapped, in rad, ``-pi/2`` at an upward mean crossing (``q = mean``
 ``state`` is ``atan2(-v / omega, q - mean)``, ``marker`` adds ``2 pi`` per upward crossing and
 is linear in between, ``hilbert`` is the angle of the analytic signal of the detrended q.
 Crossings count only after q has left a band of half its standard deviation (0.35 of a sine's
-amplitude), so noise up to a tenth of the amplitude rarely fakes a cycle. The mean is taken over
-whole cycles: over N cycles plus a part it is biased by up to ``A / (pi N)``.
+amplitude), so noise up to a tenth of the amplitude rarely fakes a cycle, and are located by a
+line fitted through the samples inside the band. The mean is taken over whole cycles: over N
+cycles plus a part it is biased by up to ``A / (pi N)``.
 
 :func:`analyze` classifies a pair over a window (default: the last third of the record, or the
 last period of the slower link if longer) from ``dphi = wrap(phase1 - phase2)``:
@@ -124,11 +125,11 @@ def _upward_crossings(t: FloatArray, x: FloatArray) -> FloatArray:
     side = np.where(x > band, 1, np.where(x < -band, -1, 0))
     outside = np.flatnonzero(side)
     rises = np.flatnonzero((side[outside[:-1]] == -1) & (side[outside[1:]] == 1))
-    first_above = outside[rises + 1]
-    # The last sign change before the band's top is reached; one exists since its bottom was left.
-    ups = np.flatnonzero((x[:-1] < 0) & (x[1:] >= 0)) + 1
-    k = ups[np.searchsorted(ups, first_above, side="right") - 1]
-    return t[k - 1] - x[k - 1] * (t[k] - t[k - 1]) / (x[k] - x[k - 1])
+    crossings = []  # a line fit from the last sample below to the first above averages noise
+    for lo, hi in zip(outside[rises], outside[rises + 1], strict=True):
+        slope, intercept = np.polyfit(t[lo : hi + 1] - t[lo], x[lo : hi + 1], 1)
+        crossings.append(t[lo] + np.clip(-intercept / slope, 0.0, t[hi] - t[lo]))
+    return np.asarray(crossings, dtype=float)
 
 
 def _centred_crossings(t: FloatArray, q: FloatArray, name: str) -> tuple[FloatArray, FloatArray]:
@@ -159,7 +160,7 @@ def state_phase(t: ArrayLike, q: ArrayLike, v: ArrayLike | None = None) -> Float
         t: (n_t,) strictly increasing times, s.
         q: (n_t,) the oscillating coordinate (any unit), at least two full cycles.
         v: (n_t,) its rate, units of q per s. If None, a cubic Savitzky-Golay derivative over a
-            quarter period (t must be uniform): it differentiates a sine to about 0.3 % while
+            quarter period (t must be uniform): it differentiates a sine to better than 0.1 % while
             averaging the noise that finite differences amplify by ``1 / dt``.
 
     Raises:
@@ -250,7 +251,7 @@ def frequency(t: ArrayLike, q: ArrayLike) -> float:
 
 
 def amplitude(t: ArrayLike, q: ArrayLike) -> float:
-    """Half peak-to-peak of q (units of q) over times t (s); noise inflates it by about 3 sigma."""
+    """Half peak-to-peak of q (units of q) over times t (s); noise inflates it by 2 to 3 sigma."""
     return float(np.ptp(_signal(t, q, "q")[1])) / 2
 
 
@@ -282,11 +283,9 @@ def _time_to_sync(
     deviation[n_invalid[hi] > n_invalid[lo]] = np.nan
     defined = np.flatnonzero(np.isfinite(deviation))
     outside = np.flatnonzero(deviation > band)
-    if outside.size == 0:
-        return float(t[defined[0]] - t[0])
-    if outside[-1] >= defined[-1]:
-        return None
-    return float(t[outside[-1] + 1] - t[0])
+    if defined.size == 0 or (outside.size and outside[-1] >= defined[-1]):
+        return None  # never defined over a whole period, or still outside at the end
+    return float(t[outside[-1] + 1 if outside.size else defined[0]] - t[0])
 
 
 def _mode(
@@ -360,7 +359,6 @@ def analyze(
     start = t_arr <= t_arr[0] + (w1 - w0)
     amps = [float(np.ptp(x[in_window])) / 2 for x in (x1, x2)]
     initial = [float(np.ptp(x[start])) / 2 for x in (x1, x2)]
-
     mean = locking = math.nan
     rates_hz = [math.nan, math.nan]
     time_to_sync = None
@@ -385,8 +383,7 @@ def analyze(
         drift_deg = 360.0 * abs(rates_hz[0] - rates_hz[1]) * (w1 - w0)
         mode = _mode(mean, locking, drift_deg, tolerance_deg, min_locking)
         if mode is not SyncMode.NOT_SYNCHRONIZED:
-            band = math.radians(sync_band_deg)
-            time_to_sync = _time_to_sync(t_arr, dphi, mean, period, band)
+            time_to_sync = _time_to_sync(t_arr, dphi, mean, period, math.radians(sync_band_deg))
     return SyncResult(
         mode=mode,
         phase_difference_deg=math.degrees(mean),

@@ -32,7 +32,7 @@ def times(duration: float = 30.0) -> np.ndarray:
 
 
 def angle_error(a: np.ndarray | float, b: np.ndarray | float) -> np.ndarray:
-    """Wrapped difference a - b of angles in rad, in (-pi, pi]."""
+    """Wrapped difference a - b of angles in rad, in [-pi, pi]."""
     return np.angle(np.exp(1j * (np.asarray(a) - np.asarray(b))))
 
 
@@ -71,8 +71,10 @@ def test_known_phase_difference(method: str, dphi: float, mode: SyncMode) -> Non
     np.testing.assert_allclose(result.amplitude, (0.4, 0.25), rtol=1e-3)
     np.testing.assert_allclose(result.amplitude_ratio, 1.6, rtol=2e-3)
     np.testing.assert_allclose(result.window, (t[-1] * 2 / 3, t[-1]), atol=1e-9)
+    # Locked from the start: reported once the smoothed phases are defined (after the first
+    # crossing, or the trimmed Hilbert edge, plus half a period).
     assert result.time_to_sync_s is not None
-    assert result.time_to_sync_s < 3.0  # locked from the start, up to undefined edge phases
+    assert result.time_to_sync_s <= 0.1 * t[-1] + 0.5 / 1.2 + 0.02
 
 
 @pytest.mark.parametrize("method", METHODS)
@@ -97,9 +99,11 @@ def test_random_phase_differences(method: str) -> None:
         np.testing.assert_allclose(result.amplitude, (a1, a2), rtol=2e-3)
 
 
-@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize(
+    ("method", "atol_deg"), [("state", 1.0), ("marker", 1.5), ("hilbert", 1.0)]
+)
 @pytest.mark.parametrize("dphi", [math.pi, math.pi / 3])
-def test_noisy_signals(method: str, dphi: float) -> None:
+def test_noisy_signals(method: str, atol_deg: float, dphi: float) -> None:
     rng = np.random.default_rng(5)
     t = times(40.0)
     w = 2 * math.pi * 0.9
@@ -109,7 +113,9 @@ def test_noisy_signals(method: str, dphi: float) -> None:
     result = analyze(t, q1, q2, method=method)
     assert result.mode is expected_mode(dphi)
     np.testing.assert_allclose(
-        angle_error(math.radians(result.phase_difference_deg), dphi), 0.0, atol=math.radians(2)
+        angle_error(math.radians(result.phase_difference_deg), dphi),
+        0.0,
+        atol=math.radians(atol_deg),  # markers see the noise once per cycle only
     )
     assert result.locking_value > 0.98
     np.testing.assert_allclose(result.frequency_hz, (0.9, 0.9), rtol=3e-3)
@@ -126,7 +132,7 @@ def test_state_phase_matches_the_true_phase() -> None:
     v = -0.5 * w * np.sin(true)
     np.testing.assert_allclose(angle_error(state_phase(t, q, v), true), 0.0, atol=1e-3)
     estimated = state_phase(t, q)
-    # The Savitzky-Golay derivative is exact to 0.3 % inside; its edge fits are cruder.
+    # The Savitzky-Golay derivative is exact to 0.1 % inside; its edge fits are cruder.
     np.testing.assert_allclose(angle_error(estimated[50:-50], true[50:-50]), 0.0, atol=2e-3)
     np.testing.assert_allclose(angle_error(estimated, true), 0.0, atol=0.05)
     np.testing.assert_allclose(np.diff(estimated).min(), w / FS, rtol=0.05)  # unwrapped
@@ -140,7 +146,7 @@ def test_marker_phase_is_linear_between_crossings() -> None:
     defined = np.isfinite(phase)
     assert not defined[0] and not defined[-1]
     assert defined.sum() > 0.7 * t.size
-    np.testing.assert_allclose(angle_error(phase[defined], true[defined]), 0.0, atol=1e-4)
+    np.testing.assert_allclose(angle_error(phase[defined], true[defined]), 0.0, atol=1e-3)
     np.testing.assert_allclose(np.diff(phase[defined]), w / FS, rtol=1e-4)
 
 
@@ -157,9 +163,9 @@ def test_hilbert_phase_trims_the_edges() -> None:
     assert np.isfinite(hilbert_phase(t, np.cos(true), trim=0.0)).all()
 
 
-@pytest.mark.parametrize(("method", "atol"), [("state", 0.3), ("marker", 0.5), ("hilbert", 0.3)])
-@pytest.mark.parametrize("sigma", [0.0, 0.05])
-def test_time_to_sync_of_a_relaxing_transient(method: str, atol: float, sigma: float) -> None:
+@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize(("sigma", "atol"), [(0.0, 0.3), (0.05, 1.5)])
+def test_time_to_sync_of_a_relaxing_transient(method: str, sigma: float, atol: float) -> None:
     rng = np.random.default_rng(11)
     t = times(40.0)
     tau = 3.0  # s, the phase difference relaxes from 90 deg to 180 deg
@@ -170,12 +176,13 @@ def test_time_to_sync_of_a_relaxing_transient(method: str, atol: float, sigma: f
     result = analyze(t, q1, q2, method=method)
     assert result.mode is SyncMode.ANTI_PHASE
     np.testing.assert_allclose(abs(result.phase_difference_deg), 180.0, atol=1.0)
-    # Last exit from the 10 deg band: 90 exp(-t / tau) = 10.
+    # Last exit from the 10 deg band: 90 exp(-t / tau) = 10. Noise of a few deg on the
+    # phase difference moves that exit by about tau * noise / 10 deg.
     assert result.time_to_sync_s is not None
-    np.testing.assert_allclose(result.time_to_sync_s, tau * math.log(9.0), atol=atol + 2 * sigma)
-    early = analyze(t, q1, q2, method=method, window=(0.0, 2.0))
-    assert 90.0 < abs(early.phase_difference_deg) < 150.0
-    assert early.window == (0.0, 2.0)
+    np.testing.assert_allclose(result.time_to_sync_s, tau * math.log(9.0), atol=atol)
+    early = analyze(t, q1, q2, method=method, window=(4.0, 6.0))  # true dphi 156 to 168 deg
+    np.testing.assert_allclose(abs(early.phase_difference_deg), 162.5, atol=3.0)
+    assert early.window == (4.0, 6.0)
 
 
 @pytest.mark.parametrize("method", METHODS)
@@ -187,7 +194,7 @@ def test_decaying_signals_are_decayed(method: str) -> None:
     assert result.mode is SyncMode.DECAYED
     assert result.time_to_sync_s is None
     assert math.isnan(result.phase_difference_deg) and math.isnan(result.locking_value)
-    assert max(result.amplitude) < 0.05 * np.exp(-26.0 / 4.0) * 1.5
+    np.testing.assert_allclose(result.amplitude, np.exp(-result.window[0] / 4.0), rtol=0.2)
     # One link at rest is enough: its phase is undefined.
     steady = analyze(t, np.cos(w * t), envelope * np.cos(w * t), method=method)
     assert steady.mode is SyncMode.DECAYED
@@ -202,7 +209,9 @@ def test_decaying_signals_are_decayed(method: str) -> None:
 @pytest.mark.parametrize("method", METHODS)
 def test_different_frequencies_are_not_synchronized(method: str) -> None:
     t = times(30.0)
-    result = analyze(t, np.cos(2 * math.pi * 1.0 * t), np.cos(2 * math.pi * 1.37 * t), method=method)
+    result = analyze(
+        t, np.cos(2 * math.pi * 1.0 * t), np.cos(2 * math.pi * 1.37 * t), method=method
+    )
     assert result.mode is SyncMode.NOT_SYNCHRONIZED
     assert result.locking_value < 0.3
     assert result.time_to_sync_s is None
@@ -212,7 +221,9 @@ def test_different_frequencies_are_not_synchronized(method: str) -> None:
 @pytest.mark.parametrize("method", METHODS)
 def test_slow_drift_is_not_synchronized(method: str) -> None:
     t = times(30.0)
-    result = analyze(t, np.cos(2 * math.pi * 1.0 * t), np.cos(2 * math.pi * 1.01 * t), method=method)
+    result = analyze(
+        t, np.cos(2 * math.pi * 1.0 * t), np.cos(2 * math.pi * 1.01 * t), method=method
+    )
     # The drift of 36 deg over the 10 s window keeps R high, the drift test catches it.
     assert result.locking_value > 0.9
     assert result.mode is SyncMode.NOT_SYNCHRONIZED
@@ -241,15 +252,26 @@ def test_amplitude_and_amplitude_ratio() -> None:
     np.testing.assert_allclose(amplitude(t, q2), 0.5, rtol=1e-3)
     result = analyze(t, q1, q2, method="marker")
     np.testing.assert_allclose(result.amplitude_ratio, 4.0, rtol=1e-3)
-    np.testing.assert_allclose(frequency(t, q1), 1.5, rtol=1e-6)
+    np.testing.assert_allclose(frequency(t, q1), 1.5, rtol=1e-5)
 
 
 def test_default_window_spans_at_least_the_slowest_period() -> None:
-    t = times(2.6)  # 2.6 cycles: a third of the record is shorter than a period
-    q = np.cos(2 * math.pi * 1.0 * t)
+    t = times(2.9)  # 2 full cycles from t = 0.1 s: a third of the record is under a period
+    q = np.sin(2 * math.pi * 1.0 * (t - 0.1))
     result = analyze(t, q, q)
     np.testing.assert_allclose(result.window[1] - result.window[0], 1.0, rtol=1e-3)
     assert result.mode is SyncMode.IN_PHASE
+
+
+def test_time_to_sync_is_none_without_a_whole_defined_period() -> None:
+    t = times(10.0)
+    q = np.cos(2 * math.pi * t)
+    # trim=0.45 leaves one period of Hilbert phase: too little to smooth over a period.
+    result = analyze(t, q, -q, method="hilbert", trim=0.45, window=(4.5, 5.5))
+    assert result.mode is SyncMode.ANTI_PHASE
+    assert result.time_to_sync_s is None
+    wider = analyze(t, q, -q, method="hilbert", trim=0.4, window=(4.5, 5.5))
+    np.testing.assert_allclose(wider.time_to_sync_s, 4.0 + 0.5, atol=0.02)
 
 
 def test_non_uniform_sampling() -> None:
@@ -279,7 +301,9 @@ def test_phase_difference_wraps_into_half_open_interval() -> None:
 
 
 def test_circular_mean_and_locking_value() -> None:
-    np.testing.assert_allclose(angle_error(circular_mean([math.pi - 0.1, 0.1 - math.pi]), math.pi), 0, atol=1e-12)
+    np.testing.assert_allclose(
+        angle_error(circular_mean([math.pi - 0.1, 0.1 - math.pi]), math.pi), 0, atol=1e-12
+    )
     np.testing.assert_allclose(circular_mean([0.2, np.nan, 0.4]), 0.3, atol=1e-12)
     spread = np.linspace(0, 2 * math.pi, 100, endpoint=False)
     np.testing.assert_allclose(locking_value(spread), 0.0, atol=1e-12)
@@ -299,7 +323,7 @@ def test_result_to_dict_is_json_ready() -> None:
     assert data["method"] == "state"
     assert isinstance(data["frequency_hz"], list) and len(data["window"]) == 2
     assert set(data) == {f.name for f in dataclasses.fields(locked)}
-    decayed = analyze(t, q * np.exp(-t), q)
+    decayed = analyze(t, q * np.exp(-t / 3.0), q)
     data = json.loads(json.dumps(decayed.to_dict(), allow_nan=False))
     assert data["mode"] == "decayed"
     assert data["phase_difference_deg"] is None and data["time_to_sync_s"] is None

@@ -1,0 +1,8 @@
+"""Generalized forces: relay control, viscous resistance, springs, user callables."""
+
+from exochain.forces.force import Force
+from exochain.forces.passive import Spring, ViscousDamping, model_forces
+from exochain.forces.relay import Relay
+from exochain.forces.user import UserForce
+
+__all__ = ["Force", "Relay", "Spring", "UserForce", "ViscousDamping", "model_forces"]

@@ -1,0 +1,76 @@
+"""Relay control ``M_i = E_i sign(q_i')`` (the paper's eqs (4), (17)), optionally smoothed."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+import numpy.typing as npt
+
+from exochain.chain import Chain
+from exochain.errors import ParameterError
+from exochain.forces.force import UNBOUND, Force, per_coordinate
+
+SMOOTHINGS = (None, "tanh", "saturation")
+
+
+class Relay(Force):
+    """Relay torques ``E_i s(q_i')`` on each coordinate, ``E_i`` the gain (N m or N).
+
+    ``s`` is ``sign`` by default. At exactly zero velocity the relay pushes in the direction
+    of the net acceleration the rest of the system gives that coordinate (the limit of the
+    smoothed relay as its width goes to zero): a leg released at rest away from the vertical
+    starts at once instead of staying frozen because ``sign(0) = 0``. The integrators resolve
+    that case through `at_rest`; a coordinate whose net acceleration is zero too stays at rest.
+
+    Args:
+        gains: ``E``, one per coordinate: (n,), (B, n) for a batch, or a mapping by coordinate
+            name (``{"phi1": 5.0}``; the others 0).
+        coords: ``"paper"`` (default: the paper's torques act on absolute angles) or ``"joint"``.
+        smoothing: None (sign), ``"tanh"`` (``tanh(v / eps)``) or ``"saturation"``
+            (``clip(v / eps, -1, 1)``): a smooth right-hand side.
+        eps: Width of the smoothing, rad/s (or m/s).
+    """
+
+    def __init__(
+        self,
+        gains: npt.ArrayLike | Mapping[str, float],
+        *,
+        coords: str = "paper",
+        smoothing: str | None = None,
+        eps: float = 1e-2,
+    ) -> None:
+        super().__init__(coords=coords)
+        if smoothing not in SMOOTHINGS:
+            raise ParameterError(f"smoothing={smoothing!r}; accepted: None, 'tanh', 'saturation'")
+        if not (np.isfinite(eps) and eps > 0):
+            raise ParameterError(f"eps={eps!r}; accepted: a finite number > 0")
+        self.gains_input = gains
+        self.smoothing = smoothing
+        self.eps = float(eps)
+        self.gains: np.ndarray = UNBOUND
+
+    def _bind(self, chain: Chain, batch: int) -> None:
+        self.gains = per_coordinate(self.gains_input, chain, self.coords, batch, what="relay gains")
+
+    def switch(self, v: np.ndarray) -> np.ndarray:
+        """Return ``s(v)``, the relay's switching function, shape (B, n)."""
+        if self.smoothing is None:
+            return np.sign(v)
+        if self.smoothing == "tanh":
+            return np.tanh(v / self.eps)
+        return np.clip(v / self.eps, -1.0, 1.0)
+
+    def __call__(self, t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """Return ``E s(v)``, shape (B, n)."""
+        return self.gains * self.switch(v)
+
+    def at_rest(self, v: np.ndarray) -> np.ndarray | None:
+        """Return the (B, n) mask of driven coordinates at exactly zero velocity, or None."""
+        if self.smoothing is not None:
+            return None
+        mask = (v == 0.0) & (self.gains != 0.0)
+        return mask if mask.any() else None
+
+    def __repr__(self) -> str:
+        return f"Relay({self.gains_input!r}, coords={self.coords!r}, smoothing={self.smoothing!r})"

@@ -1,0 +1,155 @@
+"""`Trajectory`: the recorded result of a simulation, single or batched, with `.npz`/`.csv` I/O."""
+
+from __future__ import annotations
+
+import csv
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from exochain.errors import ParameterError
+
+_ARRAYS = ("t", "q", "v", "tau", "q_paper", "v_paper", "kinetic", "potential")
+
+
+def _readonly(array: np.ndarray | None) -> np.ndarray | None:
+    if array is None:
+        return None
+    array = np.asarray(array)
+    array.setflags(write=False)
+    return array
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectory:
+    """States recorded at times ``t``, in joint and (for planar chains) paper coordinates.
+
+    Single runs have arrays of shape (n_t, n); batches (B, n_t, n) (``t`` is always (n_t,)).
+
+    Attributes:
+        t: (n_t,) recording times, s.
+        q: (..., n_t, nq) joint configurations (m, rad).
+        v: (..., n_t, nv) joint velocities (m/s, rad/s).
+        tau: (..., n_t, nv) the total applied generalized force in joint space at each recorded
+            state (actuators, dampers, springs, user forces; N, N m).
+        q_paper: (..., n_t, nv) paper coordinates, or None for a non-planar chain.
+        v_paper: (..., n_t, nv) paper velocities, or None.
+        kinetic: (..., n_t) kinetic energy, J, or None when not computed.
+        potential: (..., n_t) potential energy (gravity and springs), J, or None.
+        joint_names: Joint coordinate names.
+        paper_names: Paper coordinate names (empty for a non-planar chain).
+        meta: Plain data describing the run (chain, integrator, dt, ...), JSON-serializable.
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    tau: np.ndarray
+    q_paper: np.ndarray | None = None
+    v_paper: np.ndarray | None = None
+    kinetic: np.ndarray | None = None
+    potential: np.ndarray | None = None
+    joint_names: tuple[str, ...] = ()
+    paper_names: tuple[str, ...] = ()
+    meta: dict[str, object] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        for name in _ARRAYS:
+            object.__setattr__(self, name, _readonly(getattr(self, name)))
+
+    @property
+    def batch_size(self) -> int | None:
+        """B for a batch, None for a single run."""
+        return None if self.q.ndim == 2 else int(self.q.shape[0])
+
+    @property
+    def energy(self) -> np.ndarray:
+        """Total mechanical energy ``kinetic + potential``, J."""
+        if self.kinetic is None or self.potential is None:
+            raise ParameterError("this trajectory was recorded without energies (energy=False)")
+        return self.kinetic + self.potential
+
+    def __getitem__(self, index: int) -> Trajectory:
+        """Return member ``index`` of a batch as a single trajectory."""
+        if self.batch_size is None:
+            raise ParameterError("indexing needs a batch trajectory; this is a single run")
+        if not -self.batch_size <= index < self.batch_size:
+            raise ParameterError(f"batch index {index} out of range for B={self.batch_size}")
+        values = {
+            name: None if getattr(self, name) is None else getattr(self, name)[index]
+            for name in _ARRAYS
+            if name != "t"
+        }
+        return Trajectory(
+            t=self.t,
+            **values,
+            joint_names=self.joint_names,
+            paper_names=self.paper_names,
+            meta={**self.meta, "batch_index": index},
+        )
+
+    def save(self, path: str | Path) -> Path:
+        """Write the trajectory to ``path`` (``.npz``), atomically."""
+        path = Path(path)
+        if path.suffix != ".npz":
+            raise ParameterError(f"trajectory file {str(path)!r}: accepted: a .npz path")
+        arrays = {n: getattr(self, n) for n in _ARRAYS if getattr(self, n) is not None}
+        header = {"joint_names": self.joint_names, "paper_names": self.paper_names, "meta": self.meta}
+        tmp = path.with_name(path.name + ".part.npz")
+        try:
+            np.savez_compressed(tmp, **arrays, header=np.array(json.dumps(header)))
+            tmp.replace(path)
+        except OSError as exc:
+            tmp.unlink(missing_ok=True)
+            raise ParameterError(f"cannot write {str(path)!r}: {exc.strerror}") from None
+        return path
+
+    @classmethod
+    def load(cls, path: str | Path) -> Trajectory:
+        """Read a trajectory written by `save`."""
+        path = Path(path)
+        try:
+            with np.load(path, allow_pickle=False) as npz:
+                arrays = {n: npz[n] for n in _ARRAYS if n in npz.files}
+                header = json.loads(str(npz["header"]))
+        except (OSError, KeyError, ValueError) as exc:
+            raise ParameterError(f"cannot read trajectory {str(path)!r}: {exc}") from None
+        return cls(
+            **arrays,
+            joint_names=tuple(header["joint_names"]),
+            paper_names=tuple(header["paper_names"]),
+            meta=header["meta"],
+        )
+
+    def to_csv(self, path: str | Path, *, coords: str = "paper") -> Path:
+        """Write ``t`` and the coordinates and velocities of a single run as CSV."""
+        if self.batch_size is not None:
+            raise ParameterError("to_csv writes a single run; index the batch first: traj[i]")
+        if coords == "paper" and self.q_paper is not None and self.v_paper is not None:
+            names, q, v = self.paper_names, self.q_paper, self.v_paper
+        elif coords == "joint":
+            names, q, v = self.joint_names, self.q, self.v
+        else:
+            raise ParameterError(
+                f"coords={coords!r}: accepted: 'joint', or 'paper' for a planar chain"
+            )
+        path = Path(path)
+        tmp = path.with_name(path.name + ".part")
+        try:
+            with tmp.open("w", newline="") as handle:
+                writer = csv.writer(handle)
+                writer.writerow(["t", *names, *(f"{n}_dot" for n in names)])
+                for row in np.column_stack([self.t, q, v]):
+                    writer.writerow([repr(float(x)) for x in row])
+            tmp.replace(path)
+        except OSError as exc:
+            tmp.unlink(missing_ok=True)
+            raise ParameterError(f"cannot write {str(path)!r}: {exc.strerror}") from None
+        return path
+
+    def __repr__(self) -> str:
+        shape = "x".join(str(s) for s in self.q.shape)
+        return f"Trajectory({shape}, t=[{self.t[0]:g}, {self.t[-1]:g}] s)"
+
