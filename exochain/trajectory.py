@@ -6,12 +6,13 @@ import csv
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from exochain.errors import ParameterError
 
-_ARRAYS = ("t", "q", "v", "tau", "q_paper", "v_paper", "kinetic", "potential")
+_ARRAYS = ("t", "q", "v", "tau", "q_paper", "v_paper", "kinetic", "potential", "work")
 
 
 def _readonly(array: np.ndarray | None) -> np.ndarray | None:
@@ -38,6 +39,8 @@ class Trajectory:
         v_paper: (..., n_t, nv) paper velocities, or None.
         kinetic: (..., n_t) kinetic energy, J, or None when not computed.
         potential: (..., n_t) potential energy (gravity and springs), J, or None.
+        work: (..., n_t) work done by the non-conservative forces since ``t[0]``, J
+            (integrated with the state by the ``reference`` integrator; None otherwise).
         joint_names: Joint coordinate names.
         paper_names: Paper coordinate names (empty for a non-planar chain).
         meta: Plain data describing the run (chain, integrator, dt, ...), JSON-serializable.
@@ -51,6 +54,7 @@ class Trajectory:
     v_paper: np.ndarray | None = None
     kinetic: np.ndarray | None = None
     potential: np.ndarray | None = None
+    work: np.ndarray | None = None
     joint_names: tuple[str, ...] = ()
     paper_names: tuple[str, ...] = ()
     meta: dict[str, object] = field(default_factory=dict)
@@ -77,7 +81,7 @@ class Trajectory:
             raise ParameterError("indexing needs a batch trajectory; this is a single run")
         if not -self.batch_size <= index < self.batch_size:
             raise ParameterError(f"batch index {index} out of range for B={self.batch_size}")
-        values = {
+        values: dict[str, Any] = {
             name: None if getattr(self, name) is None else getattr(self, name)[index]
             for name in _ARRAYS
             if name != "t"
@@ -96,7 +100,11 @@ class Trajectory:
         if path.suffix != ".npz":
             raise ParameterError(f"trajectory file {str(path)!r}: accepted: a .npz path")
         arrays = {n: getattr(self, n) for n in _ARRAYS if getattr(self, n) is not None}
-        header = {"joint_names": self.joint_names, "paper_names": self.paper_names, "meta": self.meta}
+        header = {
+            "joint_names": self.joint_names,
+            "paper_names": self.paper_names,
+            "meta": self.meta,
+        }
         tmp = path.with_name(path.name + ".part.npz")
         try:
             np.savez_compressed(tmp, **arrays, header=np.array(json.dumps(header)))
@@ -152,4 +160,3 @@ class Trajectory:
     def __repr__(self) -> str:
         shape = "x".join(str(s) for s in self.q.shape)
         return f"Trajectory({shape}, t=[{self.t[0]:g}, {self.t[-1]:g}] s)"
-

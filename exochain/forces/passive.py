@@ -70,10 +70,6 @@ class Spring(Force):
         """Return ``-c (q - rest)``, shape (B, n)."""
         return -self.stiffness * (q - self.rest)
 
-    def energy(self, q: np.ndarray) -> np.ndarray:
-        """Return the stored energy ``c (q - rest)^2 / 2`` summed over coordinates, shape (B,)."""
-        return 0.5 * np.sum(self.stiffness * (q - self.rest) ** 2, axis=-1)
-
     def __repr__(self) -> str:
         return f"Spring({self.stiffness_input!r}, coords={self.coords!r})"
 

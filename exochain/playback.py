@@ -1,0 +1,447 @@
+"""Browser playback of a `Trajectory` with meshcat: a self-contained HTML page or a live server.
+
+`build_animation` loads the chain's own visual geometry into a meshcat scene through Pinocchio's
+``MeshcatVisualizer`` and records a meshcat animation at a fixed frame rate. meshcat 0.3.2's
+``Visualizer.static_html()`` asks a running server for its scene; `to_html` needs none: a
+recording window collects the same commands and the page is built as the server builds it
+(meshcat's ``main.min.js`` inlined, then each msgpack command replayed, here in order), so it
+plays offline with meshcat's play/pause/time controls; ``page.html#t=0.5`` opens it paused at
+0.5 s of playback. `serve` plays it on meshcat's own server on localhost instead.
+"""
+
+from __future__ import annotations
+
+import base64
+import contextlib
+import io
+import json
+import math
+import subprocess
+import sys
+import time
+import uuid
+import warnings
+import weakref
+import webbrowser
+from dataclasses import dataclass
+from pathlib import Path
+from types import SimpleNamespace
+
+import coal
+import meshcat
+import numpy as np
+import pinocchio as pin
+import umsgpack
+from meshcat.animation import Animation
+from meshcat.commands import SetAnimation
+from pinocchio.visualize import MeshcatVisualizer
+
+from exochain.chain import Chain
+from exochain.errors import PlaybackError
+from exochain.trajectory import Trajectory
+
+_MAX_KEYFRAMES = 2_000_000  # frames x nodes, about 250 MB of HTML
+_FOV = 40.0  # the camera's vertical field of view, degrees
+_VIEWER = Path(meshcat.__file__).parent / "viewer" / "dist"  # meshcat's VIEWER_ROOT
+
+
+@dataclass(frozen=True, eq=False)
+class Playback:
+    """A chain's meshcat scene and a trajectory's animation, ready for any meshcat window.
+
+    Attributes:
+        commands: The scene (model, grid, camera, background) as meshcat commands.
+        animation: The meshcat animation, one keyframe per frame and visual node.
+        times: (n_frames,) simulation time shown by each frame, s.
+        q: (n_frames, nq) configuration shown by each frame.
+        fps: Playback frames per second.
+        speed: Simulation seconds per playback second.
+        nodes: meshcat paths of the animated nodes, one per visual geometry.
+    """
+
+    commands: tuple[object, ...]
+    animation: Animation
+    times: np.ndarray
+    q: np.ndarray
+    fps: float
+    speed: float
+    nodes: tuple[str, ...]
+
+    @property
+    def n_frames(self) -> int:
+        """Number of animation frames."""
+        return len(self.times)
+
+    def all_commands(self, *, loop: bool = True) -> list:
+        """Return the scene commands and the ``set_animation`` command that plays it."""
+        return [*self.commands, SetAnimation(self.animation, True, math.inf if loop else 1)]
+
+
+def build_animation(
+    chain: Chain, traj: Trajectory, *, fps: float = 30.0, speed: float = 1.0
+) -> Playback:
+    """Resample ``traj`` at ``fps`` and record the chain's scene and animation.
+
+    Frame ``k`` shows simulation time ``t[0] + k * speed / fps`` up to ``t[-1]``: 2 s at 30 fps
+    make 61 frames. ``q`` is interpolated linearly for a vector-space chain (``nq == nv``), with
+    ``pinocchio.interpolate`` otherwise.
+
+    Args:
+        chain: The chain the trajectory was recorded on.
+        traj: A single-run trajectory of ``chain``.
+        fps: Playback frame rate, 1 to 120.
+        speed: Simulation seconds per playback second (1: real time).
+
+    Returns:
+        The `Playback`.
+
+    Raises:
+        PlaybackError: The trajectory does not match the chain, is empty or not finite, a bad
+            ``fps`` or ``speed``, or a visual geometry (a mesh file) cannot be loaded.
+    """
+    fps = _number("fps", fps, 1.0, 120.0)
+    speed = _number("speed", speed, 0.0, math.inf)
+    times, q = _resample(chain, traj, fps, speed)
+    geoms = chain.visual_model.geometryObjects
+    if len(times) * len(geoms) > _MAX_KEYFRAMES:
+        raise PlaybackError(f"{len(times)} frames x {len(geoms)} nodes: lower fps or raise speed")
+    for geom in geoms:
+        mesh = geom.meshPath
+        if mesh and not isinstance(geom.geometry, coal.ShapeBase) and not Path(mesh).is_file():
+            raise PlaybackError(f"{chain.name}: mesh file {mesh!r} ({geom.name}) not found")
+    commands: list[object] = []
+    visualizer = meshcat.Visualizer(window=SimpleNamespace(send=commands.append))
+    viz = MeshcatVisualizer(chain.model, None, chain.visual_model)
+    viz.initViewer(viewer=visualizer)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        viz.loadViewerModel(rootNodeName=chain.name.replace("/", "_") or "robot")
+        viz.display(q[0])
+    problems = [str(w.message) for w in caught if issubclass(w.category, UserWarning)]
+    if problems:  # Pinocchio warns and skips a geometry it cannot load
+        reason = " ".join(problems[0].split())
+        raise PlaybackError(f"{chain.name}: cannot draw its visual geometry: {reason}")
+    animation = Animation(default_framerate=fps)
+    radii = np.array([_radius(geom) for geom in geoms]).reshape(-1, 1)
+    low, high = np.full(3, np.inf), np.full(3, -np.inf)
+    for frame, qk in enumerate(q):
+        viz.viewer = _Unscaled(animation.at_frame(visualizer, frame))
+        viz.display(qk)
+        centres = np.array([m.translation for m in viz.visual_data.oMg]).reshape(-1, 3)
+        low = np.minimum(low, (centres - radii).min(axis=0, initial=np.inf))
+        high = np.maximum(high, (centres + radii).max(axis=0, initial=-np.inf))
+    if not np.all(np.isfinite(low)):  # no visual geometry: frame the world origin
+        low, high = -np.full(3, 0.5), np.full(3, 0.5)
+    _stage(visualizer, low, high)
+    nodes = tuple(path.lower() for path in animation.clips)
+    return Playback(tuple(commands), animation, times, q, fps, speed, nodes)
+
+
+def to_html(
+    chain: Chain,
+    traj: Trajectory,
+    path: str | Path,
+    *,
+    fps: float = 30.0,
+    speed: float = 1.0,
+    overlay: bytes | str | Path | None = None,
+    loop: bool = True,
+) -> Path:
+    """Write a self-contained HTML page that plays ``traj``, atomically.
+
+    Args:
+        chain: The chain the trajectory was recorded on.
+        traj: A single-run trajectory of ``chain``.
+        path: The HTML file to write.
+        fps: Playback frame rate, 1 to 120.
+        speed: Simulation seconds per playback second.
+        overlay: A PNG image (bytes or a file path), e.g. the phase difference over time, shown
+            in the lower left corner of the page.
+        loop: Repeat the animation (else play it once).
+
+    Returns:
+        ``path``.
+
+    Raises:
+        PlaybackError: Bad input (see `build_animation`), an unreadable or non-PNG overlay, or
+            ``path`` cannot be written; no partial file is left behind.
+    """
+    path = Path(path)
+    image = "" if overlay is None else _overlay(overlay)
+    playback = build_animation(chain, traj, fps=fps, speed=speed)
+    commands = playback.all_commands(loop=loop)
+    blobs = [base64.b64encode(umsgpack.packb(c.lower())).decode() for c in commands]
+    html = _TEMPLATE.format(
+        title=chain.name.replace("&", "&amp;").replace("<", "&lt;"),
+        main_js=(_VIEWER / "main.min.js").read_text(encoding="utf-8"),
+        commands=json.dumps(blobs),
+        frames=playback.n_frames,
+        overlay=image,
+    )
+    tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex[:8]}.part")
+    try:
+        with tmp.open("x", encoding="utf-8") as handle:
+            handle.write(html)
+        tmp.replace(path)
+    except OSError as exc:
+        raise PlaybackError(f"cannot write {str(path)!r}: {exc.strerror or exc}") from None
+    finally:
+        with contextlib.suppress(OSError):
+            tmp.unlink(missing_ok=True)
+    return path
+
+
+class PlaybackServer:
+    """A meshcat server subprocess on localhost (see `serve`); ``close()`` stops it.
+
+    Attributes:
+        url: The page to open in a browser.
+        zmq_url: The server's command socket.
+        process: The server subprocess.
+        visualizer: A meshcat ``Visualizer`` connected to it.
+    """
+
+    def __init__(self, port: int | None) -> None:
+        self.process = subprocess.Popen(
+            [sys.executable, "-u", "-c", _SERVER, str(port or 0)],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+            start_new_session=True,
+        )
+        self._finalizer = weakref.finalize(self, _stop, self.process)
+        assert self.process.stdout is not None
+        with self.process.stdout as out:
+            lines = dict(line.strip().partition("=")[::2] for line in iter(out.readline, ""))
+            if "web_url" not in lines:
+                self._finalizer()
+                if port is not None and "in use" in lines.get("error", ""):
+                    raise PlaybackError(f"port {port} on 127.0.0.1 is in use; try another")
+                reason = lines.get("error") or f"exit code {self.process.returncode}"
+                raise PlaybackError(f"the meshcat server did not start: {reason}")
+        self.zmq_url, self.url = lines["zmq_url"], lines["web_url"]
+        with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL too
+            self.visualizer = meshcat.Visualizer(zmq_url=self.zmq_url)
+
+    def close(self) -> None:
+        """Disconnect and stop the server subprocess; closing twice is harmless."""
+        if self._finalizer.alive and hasattr(self, "visualizer"):
+            self.visualizer.window.zmq_socket.close(linger=0)
+        self._finalizer()
+
+    def __enter__(self) -> PlaybackServer:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def serve(
+    chain: Chain,
+    traj: Trajectory,
+    *,
+    port: int | None = None,
+    fps: float = 30.0,
+    speed: float = 1.0,
+    open_browser: bool = False,
+    block: bool = True,
+    loop: bool = True,
+) -> PlaybackServer:
+    """Play ``traj`` on a meshcat server on localhost and print its URL.
+
+    Args:
+        chain: The chain the trajectory was recorded on.
+        traj: A single-run trajectory of ``chain``.
+        port: The web port (None: meshcat's first free port from 7000).
+        fps: Playback frame rate, 1 to 120.
+        speed: Simulation seconds per playback second.
+        open_browser: Open the URL in the default browser.
+        block: Serve until interrupted (Ctrl-C), then stop the server; else return at once.
+        loop: Repeat the animation (else play it once).
+
+    Returns:
+        The `PlaybackServer`, already closed if ``block``; else ``close()`` it when done.
+
+    Raises:
+        PlaybackError: Bad input (see `build_animation`), ``port`` is taken, or the server
+            cannot start or exits.
+    """
+    if port is not None and (type(port) is not int or not 1 <= port <= 65535):
+        raise PlaybackError(f"port={port!r}: accepted: None or an integer in [1, 65535]")
+    playback = build_animation(chain, traj, fps=fps, speed=speed)
+    server = PlaybackServer(port)
+    try:
+        for command in playback.all_commands(loop=loop):
+            server.visualizer.window.send(command)
+        print(f"meshcat playback of {chain.name}: {server.url}", flush=True)
+        if open_browser:
+            webbrowser.open(server.url, new=2)
+        while block and server.process.poll() is None:
+            time.sleep(0.2)
+        if block:
+            raise PlaybackError(f"the meshcat server exited (code {server.process.returncode})")
+    except KeyboardInterrupt:
+        pass
+    except BaseException:
+        server.close()
+        raise
+    if block:
+        server.close()
+    return server
+
+
+# meshcat's own server with the web port chosen, on localhost only (meshcat listens on every
+# interface), and the zmq port left to the OS.
+_SERVER = """
+import os, sys, tornado.web, zmq
+from meshcat.servers.zmqserver import ZMQWebSocketBridge
+listen = tornado.web.Application.listen
+tornado.web.Application.listen = lambda app, port, **kw: listen(app, port, "127.0.0.1", **kw)
+try:
+    bridge = ZMQWebSocketBridge(zmq_url="tcp://127.0.0.1:*", port=int(sys.argv[1]) or None)
+except OSError as exc:
+    sys.exit("error=" + (exc.strerror or str(exc)))
+print("zmq_url=" + bridge.zmq_socket.getsockopt_string(zmq.LAST_ENDPOINT))
+print("web_url=" + bridge.web_url, flush=True)
+os.dup2(os.open(os.devnull, os.O_WRONLY), 1)
+os.dup2(1, 2)
+try:
+    bridge.run()
+except KeyboardInterrupt:
+    pass
+"""
+
+
+def _stop(process: subprocess.Popen) -> None:
+    if process.poll() is None:
+        process.terminate()
+        try:
+            process.wait(timeout=5)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
+
+
+class _Unscaled:
+    """Strips the mesh scale that Pinocchio folds into transforms: animation tracks have none."""
+
+    def __init__(self, node: object) -> None:
+        self.node = node
+
+    def __getitem__(self, path: str) -> _Unscaled:
+        return _Unscaled(self.node[path])  # type: ignore[index]
+
+    def set_transform(self, matrix: np.ndarray) -> None:
+        matrix = np.array(matrix, dtype=float)
+        norms = np.linalg.norm(matrix[:3, :3], axis=0)
+        matrix[:3, :3] /= np.where(norms > 0, norms, 1.0)
+        self.node.set_transform(matrix)  # type: ignore[attr-defined]
+
+
+def _number(name: str, value: object, low: float, high: float) -> float:
+    real = isinstance(value, int | float | np.floating | np.integer) and not isinstance(value, bool)
+    number = float(value) if real else math.nan  # type: ignore[arg-type]
+    if not (math.isfinite(number) and low <= number <= high and number > 0):
+        accepted = f"a number in [{low:g}, {high:g}]" if high < math.inf else "a number > 0"
+        raise PlaybackError(f"{name}={value!r}: accepted: {accepted}")
+    return number
+
+
+def _resample(chain: Chain, traj: Trajectory, fps: float, speed: float) -> tuple[np.ndarray, ...]:
+    t, q = np.asarray(traj.t, dtype=float), np.asarray(traj.q, dtype=float)
+    if q.ndim != 2:
+        raise PlaybackError(f"q has shape {q.shape}; accepted: (n_t, nq) (index a batch: traj[i])")
+    if q.shape[1] != chain.nq or (traj.joint_names and traj.joint_names != chain.joint_names):
+        raise PlaybackError(
+            f"the trajectory (nq={q.shape[1]}, joints {list(traj.joint_names)}) does not match "
+            f"{chain.name} (nq={chain.nq}, joints {list(chain.joint_names)})"
+        )
+    if len(q) == 0 or t.shape != (len(q),):
+        raise PlaybackError(f"t {t.shape} and q {q.shape}: accepted: n_t >= 1 states at n_t times")
+    if not (np.isfinite(t).all() and np.isfinite(q).all()) or np.any(np.diff(t) <= 0):
+        raise PlaybackError("the trajectory has non-finite values or t is not increasing")
+    n_frames = math.floor((t[-1] - t[0]) * fps / speed + 1e-9) + 1
+    times = np.minimum(t[0] + np.arange(n_frames) * (speed / fps), t[-1])
+    if chain.nq == chain.nv or len(t) == 1:
+        return times, np.column_stack([np.interp(times, t, column) for column in q.T])
+    i = np.clip(np.searchsorted(t, times, side="right") - 1, 0, len(t) - 2)
+    alpha = np.clip((times - t[i]) / (t[i + 1] - t[i]), 0.0, 1.0)
+    steps = zip(q[i], q[i + 1], alpha, strict=True)
+    return times, np.array([pin.interpolate(chain.model, a, b, s) for a, b, s in steps])
+
+
+def _radius(geom: pin.GeometryObject) -> float:
+    """Bound the distance of the geometry's points from its origin, m."""
+    try:
+        geom.geometry.computeLocalAABB()
+        return float(np.linalg.norm(geom.geometry.aabb_center) + geom.geometry.aabb_radius)
+    except (AttributeError, RuntimeError):
+        return 0.1
+
+
+def _stage(visualizer: meshcat.Visualizer, low: np.ndarray, high: np.ndarray) -> None:
+    """Add a light background, the ground grid under the motion and a profile camera.
+
+    meshcat's orbit camera looks at the scene origin, so the scene moves instead: the model
+    (``/meshcat``), the grid and the world axes are shifted by minus the centre of the motion.
+    """
+    centre, half = (low + high) / 2, (high - low) / 2
+    visualizer["/Background"].set_property("top_color", [1.0, 1.0, 1.0])
+    visualizer["/Background"].set_property("bottom_color", [0.82, 0.85, 0.9])
+    grid = np.round(centre * 2) / 2  # grid lines every 0.5 m of the world
+    grid[2] = low[2]
+    for node, at in (("/meshcat", np.zeros(3)), ("/Axes", np.zeros(3)), ("/Grid", grid)):
+        visualizer[node].set_transform(pin.SE3(np.eye(3), at - centre).homogeneous)
+    reach = max(half[2], half[0] * 3 / 4, 0.3) * 1.15 / math.tan(math.radians(_FOV) / 2)
+    camera = visualizer["/Cameras/default/rotated/<object>"]
+    camera.set_property("fov", _FOV)
+    # The camera's frame is three.js's y-up one, where (x, y, z) is (x, -z, y) in the world:
+    # (0, 0, d) is at -y, looking along +y, with x to the right and z up.
+    camera.set_property("position", [0.0, 0.0, float(half[1] + reach)])
+
+
+def _overlay(overlay: bytes | str | Path) -> str:
+    try:
+        data = overlay if isinstance(overlay, bytes) else Path(overlay).read_bytes()
+    except OSError as exc:
+        raise PlaybackError(f"cannot read overlay {str(overlay)!r}: {exc.strerror}") from None
+    if not data.startswith(b"\x89PNG\r\n\x1a\n"):
+        raise PlaybackError("overlay: accepted: a PNG image, as bytes or a file path")
+    source = "data:image/png;base64," + base64.b64encode(data).decode()
+    return f'<img id="exochain-overlay" alt="overlay" src="{source}">'
+
+
+_TEMPLATE = """<!DOCTYPE html>
+<html>
+<head><meta charset="utf-8"><title>{title} - exochain</title><style>
+body {{ margin: 0; }}
+#meshcat-pane {{ width: 100vw; height: 100vh; overflow: hidden; }}
+#exochain-overlay {{ position: absolute; left: 8px; bottom: 8px; max-width: 45vw;
+  max-height: 40vh; background: rgba(255, 255, 255, 0.85); pointer-events: none; }}
+</style></head>
+<body>
+<div id="meshcat-pane"></div>
+{overlay}
+<script>{main_js}</script>
+<script id="exochain-scene" type="application/json" data-frames="{frames}">{commands}</script>
+<script>
+var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
+for (const blob of JSON.parse(document.getElementById("exochain-scene").textContent)) {{
+  viewer.handle_command_bytearray(Uint8Array.from(atob(blob), (c) => c.charCodeAt(0)));
+}}
+if (window.innerWidth >= 1000) {{  // room for meshcat's controls beside the model
+  viewer.gui.open();
+  viewer.gui.__folders["Scene"].close();
+}}
+const start = /(?:^#|&)t=([0-9.eE+-]+)/.exec(location.hash);
+if (start) {{  // page.html#t=SECONDS opens paused at that playback time
+  viewer.animator.play();
+  viewer.animator.pause();
+  viewer.animator.seek(parseFloat(start[1]));
+  viewer.animator.display_progress(parseFloat(start[1]));
+}}
+window.exochainReady = true;
+</script>
+</body>
+</html>
+"""

@@ -1,0 +1,131 @@
+"""The ``reference`` integrator: scipy's DOP853 with event location at every relay switch.
+
+Between switches the right-hand side is smooth (each relay's sign is held fixed), so the
+adaptive eighth-order method keeps its accuracy; a terminal event at each zero of a driven
+coordinate's velocity restarts it with the new sign. The work of the non-conservative forces
+is integrated beside the state, so ``H(t) - H(0) = W(t)`` can be checked to the tolerance.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from exochain.errors import SimulationDiverged
+from exochain.forces import Relay
+from exochain.system import System
+
+
+def _segment_signs(
+    system: System, t: float, y: np.ndarray, at_zero: set[tuple[int, int]]
+) -> list[np.ndarray]:
+    """Return the hard relays' signs for the next smooth segment, starting at state ``y``.
+
+    A coordinate at zero velocity (given, or exactly zero) takes the sign of the acceleration
+    the rest of the system gives it: the direction it will move in.
+    """
+    n = system.chain.nv
+    q, v = y[None, :n], y[None, n : 2 * n]
+    signs = []
+    for k, relay in enumerate(system.hard_relays):
+        own_v = v if relay.coords == "joint" else system._paper(v)
+        sign = np.sign(own_v)
+        for kk, i in at_zero:
+            if kk == k:
+                sign[0, i] = 0.0
+        signs.append(sign)
+    free = system.aba(q, v, system.generalized_force(t, q, v, relay_signs=signs))
+    for relay, sign in zip(system.hard_relays, signs, strict=True):
+        own_a = free if relay.coords == "joint" else system._paper(free)
+        resting = (sign == 0.0) & (relay.gains != 0.0)
+        sign[resting] = np.sign(own_a[resting])
+    return signs
+
+
+def integrate_reference(
+    system: System,
+    q0: np.ndarray,
+    v0: np.ndarray,
+    times: np.ndarray,
+    *,
+    rtol: float,
+    atol: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Integrate one trajectory and return q, v, work at ``times``, each (n_t, n) / (n_t,).
+
+    Raises:
+        SimulationDiverged: scipy fails (the state blows up) before ``times[-1]``.
+    """
+    n = q0.size
+    hard = system.hard_relays
+
+    def rhs_factory(signs: list[np.ndarray]) -> Callable[[float, np.ndarray], np.ndarray]:
+        def rhs(t: float, y: np.ndarray) -> np.ndarray:
+            q, v = y[None, :n], y[None, n : 2 * n]
+            tau = system.generalized_force(t, q, v, relay_signs=signs)
+            a = system.aba(q, v, tau)[0]
+            power = float((tau[0] - system.spring_force(t, q, v)[0]) @ v[0])
+            return np.concatenate([v[0], a, [power]])
+
+        return rhs
+
+    def events_for(
+        signs: list[np.ndarray],
+    ) -> tuple[list[Callable[..., float]], list[tuple[int, int]]]:
+        events: list[Callable[..., float]] = []
+        keys = []
+        for k, (relay, sign) in enumerate(zip(hard, signs, strict=True)):
+            for i in (int(j) for j in np.flatnonzero(relay.gains[0])):
+
+                def event(t: float, y: np.ndarray, i: int = i, relay: Relay = relay) -> float:
+                    v = y[None, n : 2 * n]
+                    own = v if relay.coords == "joint" else system._paper(v)
+                    return float(own[0, i])
+
+                event.terminal = True  # type: ignore[attr-defined]
+                # Moving with sign s, the next switch is a crossing in the direction -s.
+                event.direction = -float(sign[0, i])  # type: ignore[attr-defined]
+                events.append(event)
+                keys.append((k, i))
+        return events, keys
+
+    y = np.concatenate([q0, v0, [0.0]])
+    t = float(times[0])
+    out = np.empty((times.size, 2 * n + 1))
+    out[0] = y
+    done = 1
+    at_zero: set[tuple[int, int]] = set()
+    while done < times.size:
+        signs = _segment_signs(system, t, y, at_zero)
+        t_eval = times[done:]
+        events, keys = events_for(signs)
+        solution = solve_ivp(
+            rhs_factory(signs),
+            (t, float(times[-1])),
+            y,
+            method="DOP853",
+            t_eval=t_eval,
+            events=events or None,
+            rtol=rtol,
+            atol=atol,
+        )
+        if solution.status == -1:
+            raise SimulationDiverged(
+                f"reference integrator failed after t={t:.6g} s: {solution.message}; "
+                "try a tighter tolerance or check the forces"
+            )
+        ts = np.asarray(solution.t, dtype=float)
+        count = ts.size
+        if count:
+            out[done : done + count] = np.asarray(solution.y).reshape(2 * n + 1, count).T
+        done += count
+        if solution.status == 1:  # a relay switched: restart from the event state
+            hits = [j for j, te in enumerate(solution.t_events) if te.size]
+            t = float(solution.t_events[hits[0]][0])
+            y = solution.y_events[hits[0]][0].copy()
+            at_zero = {keys[j] for j in hits}
+        else:
+            break
+    return out[:, :n], out[:, n : 2 * n], out[:, 2 * n]

@@ -1,0 +1,103 @@
+"""Playback in a real browser: headless Chromium with software WebGL renders the HTML page."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+import exochain
+from exochain.playback import to_html
+from tests.test_playback import human_path, swing
+
+SIZE = (800, 600)
+SCENE = np.s_[:, :540]  # the 3D pane left of meshcat's control panel (245 px at the right)
+
+
+def chromium() -> str:
+    found = shutil.which("chromium") or shutil.which("chromium-browser")
+    if found is None:
+        if os.environ.get("CI"):
+            pytest.fail("chromium is not installed; CI needs it: apt-get install chromium")
+        pytest.skip("chromium is not installed (CI unset)")
+    return found
+
+
+def shoot(pages: list[str], tmp_path: Path) -> list[np.ndarray]:
+    """Screenshot each URL in its own headless Chromium, in parallel; RGB arrays."""
+    browser = chromium()
+
+    def one(index: int, url: str) -> np.ndarray:
+        png = tmp_path / f"shot{index}.png"
+        command = [
+            browser,
+            "--headless",
+            "--no-sandbox",
+            "--use-angle=swiftshader",
+            "--enable-unsafe-swiftshader",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--disable-quic",
+            f"--user-data-dir={tmp_path / f'profile{index}'}",
+            f"--window-size={SIZE[0]},{SIZE[1]}",
+            "--virtual-time-budget=1000",
+            f"--screenshot={png}",
+            url,
+        ]
+        done = subprocess.run(command, capture_output=True, text=True, timeout=180, check=False)
+        assert done.returncode == 0 and png.is_file(), f"chromium failed: {done.stderr[-2000:]}"
+        return np.asarray(Image.open(png).convert("RGB"), dtype=int)
+
+    with ThreadPoolExecutor(max_workers=len(pages)) as pool:
+        return list(pool.map(one, range(len(pages)), pages))
+
+
+def without_model(page: Path, chain: exochain.Chain) -> Path:
+    """The same page (camera, grid, animation) with the model hidden: an empty scene."""
+    hide = f'viewer.set_property(["meshcat", "{chain.name}"], "visible", false);\n'
+    empty = page.with_name("empty.html")
+    html = page.read_text(encoding="utf-8")
+    empty.write_text(html.replace("window.exochainReady = true;", hide), encoding="utf-8")
+    return empty
+
+
+def changed(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Pixels of the 3D pane that differ clearly between two shots."""
+    return np.abs(a[SCENE] - b[SCENE]).max(axis=-1) > 40
+
+
+def test_model1_is_drawn_in_colour_and_moves(tmp_path: Path) -> None:
+    chain = exochain.load_model("model1")
+    page = to_html(chain, swing(chain, duration=2.0), tmp_path / "model1.html")
+    url = page.as_uri()
+    early, late, empty = shoot(
+        [f"{url}#t=0.25", f"{url}#t=1.0", f"{without_model(page, chain).as_uri()}#t=0.25"], tmp_path
+    )
+    drawn = changed(early, empty)
+    assert drawn.mean() > 0.02, "the model is not drawn"
+    rows, cols = np.nonzero(drawn)
+    assert np.ptp(rows) > 0.4 * SIZE[1], "the hanging legs should fill the profile view's height"
+    assert np.ptp(rows) > np.ptp(cols), "a profile view of hanging legs is taller than wide"
+    pane = early[SCENE]
+    r, g, b = pane[..., 0], pane[..., 1], pane[..., 2]
+    assert np.sum((b > r + 60) & (b > g + 20)) > 500, "no blue leg"
+    assert np.sum((r > 180) & (g > 70) & (g < 170) & (b < 80)) > 500, "no orange leg"
+    assert changed(early, late).mean() > 0.01, "the model did not move between 0.25 s and 1 s"
+
+
+def test_human_meshes_are_drawn_in_their_colours(tmp_path: Path) -> None:
+    chain = exochain.load_model(human_path())  # STL meshes, pure red, green and blue in the URDF
+    page = to_html(chain, swing(chain, duration=1.0), tmp_path / "human.html")
+    (shot,) = shoot([f"{page.as_uri()}#t=0.5"], tmp_path)
+    pane = shot[SCENE]
+    for channel, name in enumerate(("red", "green", "blue")):
+        others = np.delete(pane, channel, axis=-1).max(axis=-1)
+        assert np.sum((pane[..., channel] > 100) & (others < 40)) > 1500, f"no {name} meshes"
