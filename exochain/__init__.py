@@ -3,6 +3,8 @@
 from exochain._resources import BUILTIN_MODELS
 from exochain.chain import Chain
 from exochain.coordinates import PaperCoordinates
+from exochain.dynamics import bias, coriolis_matrix, gravity, mass_matrix
+from exochain.equations import ClosedForm, closed_form
 from exochain.errors import (
     CoordinatesError,
     ExochainError,
@@ -11,22 +13,44 @@ from exochain.errors import (
     PlaybackError,
     SimulationDiverged,
 )
+from exochain.forces import Force, Relay, Spring, UserForce, ViscousDamping, model_forces
 from exochain.loading import load_model
+from exochain.matrix_form import MatrixForm, matrix_form
 from exochain.passive import Passive
+from exochain.simulate import INTEGRATORS, simulate, simulate_batch
+from exochain.trajectory import Trajectory
 
 __version__ = "0.1.0"
 
 __all__ = [
     "BUILTIN_MODELS",
+    "INTEGRATORS",
     "Chain",
+    "ClosedForm",
     "CoordinatesError",
     "ExochainError",
+    "Force",
+    "MatrixForm",
     "ModelError",
     "PaperCoordinates",
     "ParameterError",
     "Passive",
     "PlaybackError",
+    "Relay",
     "SimulationDiverged",
+    "Spring",
+    "Trajectory",
+    "UserForce",
+    "ViscousDamping",
     "__version__",
+    "bias",
+    "closed_form",
+    "coriolis_matrix",
+    "gravity",
     "load_model",
+    "mass_matrix",
+    "matrix_form",
+    "model_forces",
+    "simulate",
+    "simulate_batch",
 ]

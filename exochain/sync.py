@@ -45,7 +45,7 @@ _HYSTERESIS = 0.5  # crossing band half-width, in standard deviations of q
 _MIN_CYCLES = 2  # full cycles a record must contain
 
 
-class SyncMode(str, enum.Enum):
+class SyncMode(enum.StrEnum):
     """The synchronization mode of two oscillating coordinates."""
 
     IN_PHASE = "in-phase"
