@@ -56,7 +56,7 @@ def test_semi_implicit_euler_keeps_energy_bounded_over_1000_periods() -> None:
         record_every=5,
     )
     deviation = np.abs(traj.energy - traj.energy[0])
-    per_period = int(round(period / (5 * 0.01)))
+    per_period = round(period / (5 * 0.01))
     early = deviation[: 10 * per_period].max()
     late = deviation[-10 * per_period :].max()
     assert deviation.max() < 0.02 * abs(

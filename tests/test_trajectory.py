@@ -73,7 +73,7 @@ def test_batch_indexing() -> None:
     with pytest.raises(ParameterError, match="batch index 3 out of range for B=3"):
         batch[3]
     with pytest.raises(ParameterError, match="recorded without energies"):
-        batch.energy
+        _ = batch.energy
     with pytest.raises(ParameterError, match="to_csv writes a single run"):
         batch.to_csv("x.csv")
 
