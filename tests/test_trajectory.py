@@ -65,9 +65,8 @@ def test_energy_is_kinetic_plus_potential(traj: Trajectory) -> None:
 
 def test_batch_indexing() -> None:
     chain = load_model("model1")
-    batch = simulate_batch(
-        chain, np.zeros((3, 3)) + [0, 0.1, 0.2], np.zeros((3, 3)), t_end=0.1, dt=1e-2
-    )
+    q0s = np.tile([0.0, 0.1, 0.2], (3, 1))
+    batch = simulate_batch(chain, q0s, np.zeros((3, 3)), t_end=0.1, dt=1e-2)
     assert batch.batch_size == 3
     assert batch[1].q.shape == (11, 3) and batch[1].meta["batch_index"] == 1
     with pytest.raises(ParameterError, match="batch index 3 out of range for B=3"):
