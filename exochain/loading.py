@@ -193,5 +193,9 @@ def _check_inertias(model: pin.Model, source: str) -> None:
 
 
 def _first_line(exc: BaseException) -> str:
-    text = str(exc).strip()
-    return text.splitlines()[0] if text else type(exc).__name__
+    """Return the informative line of a C++ exception (coal prefixes file/function/line)."""
+    lines = [line.strip() for line in str(exc).strip().splitlines() if line.strip()]
+    for line in lines:
+        if line.startswith("message:"):
+            return line.removeprefix("message:").strip()
+    return lines[0] if lines else type(exc).__name__

@@ -149,3 +149,14 @@ def test_extension_element_naming_a_missing_joint_lists_the_joints() -> None:
     )
     with pytest.raises(ModelError, match="'elbow', which is not in the model; joints: pivot"):
         load_model(bad)
+
+
+def test_missing_mesh_names_the_file() -> None:
+    bad = PENDULUM_URDF.replace(
+        '<link name="bob">',
+        '<link name="bob"><visual><geometry><mesh filename="/nonexistent/leg.stl"/></geometry>'
+        "</visual>",
+    )
+    with pytest.raises(ModelError, match="Could not load resource /nonexistent/leg.stl") as info:
+        load_model(bad)
+    assert "\n" not in str(info.value)
