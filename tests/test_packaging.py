@@ -27,7 +27,10 @@ def test_wheel_carries_the_urdf_folder_and_finds_it(tmp_path: Path) -> None:
         assert f"exochain/urdf/{model}.urdf" in names
     assert "exochain/urdf/macros/legs.xacro" in names
     # The unpacked wheel, not the source tree, must answer.
-    code = "from exochain._resources import urdf_dir; import exochain; print(urdf_dir()); exochain.load_model('model2')"
+    code = (
+        "import exochain; from exochain._resources import urdf_dir; "
+        "exochain.load_model('model2'); print(urdf_dir())"
+    )
     env = {**os.environ, "PYTHONPATH": str(tmp_path / "site")}
     out = subprocess.run(
         [sys.executable, "-c", code],
