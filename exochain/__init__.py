@@ -1,6 +1,6 @@
 """exochain: dynamics and synchronization of human-plus-exoskeleton kinematic chains."""
 
-from exochain._resources import BUILTIN_MODELS
+from exochain._resources import BUILTIN_MODELS, example_robot_data_robots
 from exochain.chain import Chain
 from exochain.coordinates import PaperCoordinates
 from exochain.dynamics import bias, coriolis_matrix, gravity, mass_matrix
@@ -46,6 +46,7 @@ __all__ = [
     "bias",
     "closed_form",
     "coriolis_matrix",
+    "example_robot_data_robots",
     "gravity",
     "load_model",
     "mass_matrix",

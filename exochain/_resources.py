@@ -7,6 +7,8 @@ import importlib.resources
 import sys
 from pathlib import Path
 
+from exochain.errors import ModelError
+
 BUILTIN_MODELS = ("model1", "model2", "model3")
 
 
@@ -35,6 +37,18 @@ def example_robot_data_share() -> Path | None:
         if (share / "example-robot-data" / "robots").is_dir():
             return share
     return None
+
+
+def example_robot_data_robots() -> Path:
+    """Return example-robot-data's ``robots`` folder (e.g. ``/ "human_description/robots"``).
+
+    Raises:
+        ModelError: example-robot-data is not installed.
+    """
+    share = example_robot_data_share()
+    if share is None:
+        raise ModelError("example-robot-data is not installed; pip install example-robot-data")
+    return share / "example-robot-data" / "robots"
 
 
 def package_dirs(extra: tuple[str | Path, ...] = ()) -> list[str]:
