@@ -157,6 +157,6 @@ def test_missing_mesh_names_the_file() -> None:
         '<link name="bob"><visual><geometry><mesh filename="/nonexistent/leg.stl"/></geometry>'
         "</visual>",
     )
-    with pytest.raises(ModelError, match="Could not load resource /nonexistent/leg.stl") as info:
+    with pytest.raises(ModelError, match=r"Could not load resource /nonexistent/leg\.stl") as info:
         load_model(bad)
     assert "\n" not in str(info.value)
