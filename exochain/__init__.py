@@ -13,7 +13,15 @@ from exochain.errors import (
     PlaybackError,
     SimulationDiverged,
 )
-from exochain.forces import Force, Relay, Spring, UserForce, ViscousDamping, model_forces
+from exochain.forces import (
+    Force,
+    Relay,
+    Spring,
+    Strap,
+    UserForce,
+    ViscousDamping,
+    model_forces,
+)
 from exochain.loading import load_model
 from exochain.matrix_form import MatrixForm, matrix_form
 from exochain.passive import Passive
@@ -39,6 +47,7 @@ __all__ = [
     "Relay",
     "SimulationDiverged",
     "Spring",
+    "Strap",
     "Trajectory",
     "UserForce",
     "ViscousDamping",

@@ -9,7 +9,7 @@ from pathlib import Path
 
 from exochain.errors import ModelError
 
-BUILTIN_MODELS = ("model1", "model2", "model3")
+BUILTIN_MODELS = ("model1", "model2", "model3", "exo_paper", "exo_strapped")
 
 
 @functools.cache

@@ -54,7 +54,7 @@ def format_value(value: object) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, float):
-        return repr(value)
+        return repr(float(value))  # a numpy float64 is a float whose repr is np.float64(...)
     return str(value)
 
 

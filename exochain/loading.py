@@ -15,7 +15,7 @@ from exochain.errors import ModelError, ParameterError
 from exochain.passive import parse_passive
 
 # Arguments of the builtin models that must be positive, or non-negative, numbers.
-_POSITIVE = ("m1", "m2", "l1", "l2")
+_POSITIVE = ("m1", "m2", "l1", "l2", "m_exo1", "m_exo2")
 _NON_NEGATIVE = (
     "m0",
     "J",
@@ -29,8 +29,25 @@ _NON_NEGATIVE = (
     "k_x",
     "k_y",
     "k_phi",
+    "k_exo1",
+    "k_exo2",
+    "c_strap1",
+    "c_strap2",
+    "d_strap1",
+    "d_strap2",
 )
-_FRACTIONS = ("com1", "com2", "gyr1", "gyr2", "gyr_long")
+_FRACTIONS = (
+    "com1",
+    "com2",
+    "gyr1",
+    "gyr2",
+    "gyr_long",
+    "com_exo1",
+    "com_exo2",
+    "gyr_exo1",
+    "gyr_exo2",
+)
+_CHOICES = {"link_damping": ("absolute", "relative"), "attach": ("joints", "rigid")}
 
 
 def load_model(
@@ -50,7 +67,10 @@ def load_model(
             are always searched).
         **params: Values of the model file's xacro arguments, by the paper's symbols for the
             builtin models (``m0 m1 m2 l1 l2 J c_x c_y c_phi k0 k1 k2 k_x k_y k_phi``, segment
-            options ``com1 com2 gyr1 gyr2 gyr_long``, ``link_damping="absolute"|"relative"``).
+            options ``com1 com2 gyr1 gyr2 gyr_long``, ``link_damping="absolute"|"relative"``;
+            the exoskeleton models' ``m_exo1 m_exo2 com_exo1 com_exo2 gyr_exo1 gyr_exo2
+            k_exo1 k_exo2``, straps ``c_strap1 c_strap2 d_strap1 d_strap2``,
+            ``attach="joints"|"rigid"``).
 
     Returns:
         The `Chain`.
@@ -120,9 +140,10 @@ def _check_builtin(params: dict[str, object]) -> None:
                 raise ModelError(f"{name}={value!r}: accepted: a finite number >= 0")
             if name in _FRACTIONS and not 0 <= number <= 1:
                 raise ModelError(f"{name}={value!r}: accepted: a fraction in [0, 1]")
-    damping = params.get("link_damping", "absolute")
-    if damping not in ("absolute", "relative"):
-        raise ParameterError(f"link_damping={damping!r}: accepted: 'absolute', 'relative'")
+    for name, choices in _CHOICES.items():
+        if name in params and params[name] not in choices:
+            accepted = ", ".join(repr(c) for c in choices)
+            raise ParameterError(f"{name}={params[name]!r}: accepted: {accepted}")
 
 
 def _number(name: str, value: object) -> float:

@@ -10,6 +10,7 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
+from exochain import _fastpath
 from exochain.chain import Chain, check_coords
 from exochain.errors import ParameterError, SimulationDiverged
 from exochain.forces import Force
@@ -150,8 +151,54 @@ def _run(
         for r in range(records):
             TAU[:, r] = system.accelerations(float(times[r]), Q[:, r], V[:, r])[1]
         return {"t": times, "q": Q, "v": V, "tau": TAU, "work": work}
+    if integrator == "semi-implicit" and _fastpath.ENABLED and _fastpath.supports(system):
+        q, v, dead_from = _fastpath.FastStepper(system, dt).run(
+            q, v, steps=steps, record_every=record_every, guard=guard, out=(Q, V, TAU)
+        )
+    else:
+        q, v, dead_from = _loop(
+            system,
+            q,
+            v,
+            steps=steps,
+            dt=dt,
+            integrator=integrator,
+            record_every=record_every,
+            guard=guard,
+            out=(Q, V, TAU),
+        )
+    if steps % record_every == 0:
+        Q[:, -1], V[:, -1] = q, v
+        TAU[:, -1] = system.accelerations(steps * dt, q, v)[1]
+    dead = dead_from < records
+    for member in np.flatnonzero(dead):
+        start = int(dead_from[member])
+        Q[member, start:] = V[member, start:] = TAU[member, start:] = np.nan
+    return {"t": times, "q": Q, "v": V, "tau": TAU, "work": work, "diverged": dead}
+
+
+def _loop(
+    system: System,
+    q: np.ndarray,
+    v: np.ndarray,
+    *,
+    steps: int,
+    dt: float,
+    integrator: str,
+    record_every: int,
+    guard: _Guard,
+    out: tuple[np.ndarray, np.ndarray, np.ndarray],
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The general step loop: any forces, any fixed-step integrator.
+
+    Returns:
+        The final q, v (B, n) and each member's first diverged record index (``records`` for
+        none).
+    """
+    Q, V, TAU = out
+    records = Q.shape[1]
     step = STEPS[integrator]
-    dead_from = np.full(B, records)  # first record index of a diverged member
+    dead_from = np.full(q.shape[0], records)  # first record index of a diverged member
     safe_q = np.array(q)
     for i in range(steps):
         t = i * dt
@@ -166,14 +213,7 @@ def _run(
             # Diverged members of a batch are parked at rest; their records become NaN below.
             q_next[bad], v_next[bad] = safe_q[bad], 0.0
         q, v = q_next, v_next
-    if steps % record_every == 0:
-        Q[:, -1], V[:, -1] = q, v
-        TAU[:, -1] = system.accelerations(steps * dt, q, v)[1]
-    dead = dead_from < records
-    for member in np.flatnonzero(dead):
-        start = int(dead_from[member])
-        Q[member, start:] = V[member, start:] = TAU[member, start:] = np.nan
-    return {"t": times, "q": Q, "v": V, "tau": TAU, "work": work, "diverged": dead}
+    return q, v, dead_from
 
 
 def _energies(system: System, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -182,11 +222,11 @@ def _energies(system: System, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray,
     B, records = q.shape[:2]
     kinetic = np.full((B, records), np.nan)
     gravity = np.full((B, records), np.nan)
-    for b in range(B):
-        for r in range(records):
-            if np.isfinite(q[b, r]).all() and np.isfinite(v[b, r]).all():
-                kinetic[b, r] = pin.computeKineticEnergy(model, data, q[b, r], v[b, r])
-                gravity[b, r] = pin.computePotentialEnergy(model, data, q[b, r])
+    finite = np.isfinite(q).all(axis=-1) & np.isfinite(v).all(axis=-1)
+    for b, r in zip(*np.nonzero(finite), strict=True):
+        qr, vr = q[b, r], v[b, r]
+        kinetic[b, r] = pin.computeKineticEnergy(model, data, qr, vr)
+        gravity[b, r] = pin.computePotentialEnergy(model, data, qr)
     return kinetic, gravity + system.spring_energy(q)
 
 

@@ -17,26 +17,51 @@ from exochain.forces import Force, Relay, Spring, model_forces
 AccelerationFn = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
 
 
-def single_aba(chain: Chain) -> AccelerationFn:
+class SingleAba:
+    """Pinocchio's ABA for a batch of one, on a ``Data`` of its own.
+
+    Attributes:
+        model: The Pinocchio model.
+        data: The ``Data`` the calls write into.
+    """
+
+    def __init__(self, chain: Chain) -> None:
+        self.model = chain.model
+        self.data = chain.model.createData()
+
+    def __call__(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """Return the accelerations (1, n) of the states (1, n)."""
+        return pin.aba(self.model, self.data, q[0], v[0], tau[0])[None, :]
+
+
+class ParallelAba:
+    """``pin.abaInParallel`` over a `pin.ModelPool` of ``threads`` datas, for a batch of B.
+
+    Attributes:
+        threads: Worker threads.
+        pool: The model pool.
+        out: (n, B) Fortran-ordered result array, overwritten by every call.
+    """
+
+    def __init__(self, chain: Chain, batch: int, threads: int) -> None:
+        self.threads = threads
+        self.pool = pin.ModelPool(chain.model, threads)
+        self.out = np.zeros((chain.nv, batch), order="F")
+
+    def __call__(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """Return the accelerations (B, n) of the states (B, n) (a new array)."""
+        pin.abaInParallel(self.threads, self.pool, q.T, v.T, tau.T, self.out)
+        return self.out.T.copy()
+
+
+def single_aba(chain: Chain) -> SingleAba:
     """Return Pinocchio's ABA for a batch of one."""
-    model, data = chain.model, chain.model.createData()
-
-    def aba(q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        return pin.aba(model, data, q[0], v[0], tau[0])[None, :]
-
-    return aba
+    return SingleAba(chain)
 
 
-def parallel_aba(chain: Chain, batch: int, threads: int) -> AccelerationFn:
+def parallel_aba(chain: Chain, batch: int, threads: int) -> ParallelAba:
     """Return ``pin.abaInParallel`` over a `pin.ModelPool` of ``threads`` datas."""
-    pool = pin.ModelPool(chain.model, threads)
-    out = np.zeros((chain.nv, batch), order="F")
-
-    def aba(q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        pin.abaInParallel(threads, pool, q.T, v.T, tau.T, out)
-        return out.T.copy()
-
-    return aba
+    return ParallelAba(chain, batch, threads)
 
 
 class System:

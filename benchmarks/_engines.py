@@ -1,0 +1,221 @@
+"""Single trajectories and batches: exochain against MuJoCo's mj_step loop and rollout."""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Iterator
+
+import numpy as np
+
+import exochain
+from benchmarks import _models, _timing
+from exochain import _fastpath
+
+
+@contextlib.contextmanager
+def general_loop() -> Iterator[None]:
+    """Send runs through exochain's general loop (the code before the fast path)."""
+    saved = _fastpath.ENABLED
+    _fastpath.ENABLED = False
+    try:
+        yield
+    finally:
+        _fastpath.ENABLED = saved
+
+
+def exo_single(case: _models.Case, q0: np.ndarray, v0: np.ndarray, steps: int, **options):
+    return exochain.simulate(
+        case.chain,
+        q0,
+        v0,
+        forces=case.forces,
+        t_end=steps * _models.DT,
+        dt=_models.DT,
+        coords="joint",
+        **({"energy": False} | options),
+    )
+
+
+def exo_general(case: _models.Case, q0: np.ndarray, v0: np.ndarray, steps: int, **options):
+    with general_loop():
+        return exo_single(case, q0, v0, steps, **options)
+
+
+def exo_batch(case: _models.Case, q0s: np.ndarray, v0s: np.ndarray, steps: int, threads: int):
+    return exochain.simulate_batch(
+        case.chain,
+        q0s,
+        v0s,
+        forces=case.forces,
+        t_end=steps * _models.DT,
+        dt=_models.DT,
+        coords="joint",
+        threads=threads,
+    )
+
+
+def exo_batch_general(case, q0s, v0s, steps: int, threads: int):
+    with general_loop():
+        return exo_batch(case, q0s, v0s, steps, threads)
+
+
+def mj_loop(model, data, q0: np.ndarray, v0: np.ndarray, steps: int):
+    """``mj_step`` in a Python loop, recording qpos and qvel after every step."""
+    import mujoco
+
+    mujoco.mj_resetData(model, data)
+    data.qpos[:], data.qvel[:] = q0, v0
+    Q = np.empty((steps + 1, model.nq))
+    V = np.empty((steps + 1, model.nv))
+    Q[0], V[0] = q0, v0
+    step = mujoco.mj_step
+    for i in range(1, steps + 1):
+        step(model, data)
+        Q[i] = data.qpos
+        V[i] = data.qvel
+    return Q, V
+
+
+def mj_states(model, q0s: np.ndarray, v0s: np.ndarray) -> np.ndarray:
+    """Full-physics initial states (B, nstate) for ``mujoco.rollout``."""
+    import mujoco
+
+    spec = mujoco.mjtState.mjSTATE_FULLPHYSICS.value
+    data = mujoco.MjData(model)
+    states = np.empty((len(q0s), mujoco.mj_stateSize(model, spec)))
+    for state, q0, v0 in zip(states, q0s, v0s, strict=True):
+        mujoco.mj_resetData(model, data)
+        data.qpos[:], data.qvel[:] = q0, v0
+        mujoco.mj_getState(model, data, state, spec)
+    return states
+
+
+class Rollout:
+    """``mujoco.rollout`` on a persistent thread pool (a list of models, one MjData per thread)."""
+
+    def __init__(self, model, batch: int, threads: int, steps: int) -> None:
+        import mujoco
+        from mujoco import rollout
+
+        self.models = [model] * batch
+        self.datas = [mujoco.MjData(model) for _ in range(max(threads, 1))]
+        self.pool = rollout.Rollout(nthread=threads)
+        nstate = mujoco.mj_stateSize(model, mujoco.mjtState.mjSTATE_FULLPHYSICS.value)
+        self.state = np.empty((batch, steps, nstate))
+        self.sensordata = np.empty((batch, steps, model.nsensordata))
+        self.steps = steps
+        self.nq, self.nv = model.nq, model.nv
+
+    def __call__(self, initial: np.ndarray) -> np.ndarray:
+        state, _ = self.pool.rollout(
+            self.models,
+            self.datas,
+            initial,
+            nstep=self.steps,
+            state=self.state,
+            sensordata=self.sensordata,
+        )
+        return state
+
+    def qpos(self) -> np.ndarray:
+        """(B, steps, nq): the configurations after each step (state = time, qpos, qvel, ...)."""
+        return self.state[:, :, 1 : 1 + self.nq]
+
+    def qvel(self) -> np.ndarray:
+        return self.state[:, :, 1 + self.nq : 1 + self.nq + self.nv]
+
+    def close(self) -> None:
+        self.pool.close()
+
+
+def single(name: str, *, steps: int, repeats: int) -> dict[str, object]:
+    """Per-step time of one trajectory, and how the trajectories agree."""
+    import mujoco
+
+    case = _models.case(name)
+    model = _models.mujoco_model(case)
+    data = mujoco.MjData(model)
+    q0s, v0s = _models.initial_states(case, 1)
+    q0, v0 = q0s[0], v0s[0]
+    rollout = Rollout(model, 1, 0, steps)
+    initial = mj_states(model, q0s, v0s)
+    methods = {
+        "exochain simulate": lambda: exo_single(case, q0, v0, steps),
+        "exochain simulate, energy=True": lambda: exo_single(case, q0, v0, steps, energy=True),
+        "exochain general loop (before)": lambda: exo_general(case, q0, v0, steps),
+        "MuJoCo mj_step loop": lambda: mj_loop(model, data, q0, v0, steps),
+        "MuJoCo rollout": lambda: rollout(initial),
+    }
+    times = _timing.interleaved(methods, repeats=repeats)
+    fast = exo_single(case, q0, v0, steps)
+    general = exo_general(case, q0, v0, steps)
+    Q, V = mj_loop(model, data, q0, v0, steps)
+    rollout(initial)
+    rollout.close()
+    agreement = {
+        "exochain vs mj_step loop, max |q| diff": float(np.abs(fast.q - Q).max()),
+        "exochain vs mj_step loop, max |v| diff": float(np.abs(fast.v - V).max()),
+        "rollout vs mj_step loop, max |q| diff": float(np.abs(rollout.qpos()[0] - Q[1:]).max()),
+        "fast path == general loop (bitwise)": bool(
+            np.array_equal(fast.q, general.q)
+            and np.array_equal(fast.v, general.v)
+            and np.array_equal(fast.tau, general.tau)
+        ),
+        "steps": steps,
+    }
+    rows = {k: _timing.summary(t, per=steps, scale=1e6) for k, t in times.items()}
+    return {"model": name, "unit": "us/step", "rows": rows, "agreement": agreement}
+
+
+def batch(name: str, *, members: int, steps: int, threads: int, repeats: int) -> dict[str, object]:
+    """Per trajectory-step time of a batch, and how the batches agree."""
+    import pinocchio as pin
+
+    case = _models.case(name)
+    model = _models.mujoco_model(case)
+    q0s, v0s = _models.initial_states(case, members)
+    rollout = Rollout(model, members, threads, steps)
+    initial = mj_states(model, q0s, v0s)
+    chain = case.chain
+    pool = pin.ModelPool(chain.model, threads)
+    qT = np.asfortranarray(q0s.T)
+    vT = np.asfortranarray(v0s.T)
+    tauT = np.zeros_like(qT, order="F")
+    out = np.zeros_like(qT, order="F")
+
+    def aba_only() -> None:  # the floor: Pinocchio's parallel ABA alone, steps times
+        for _ in range(steps):
+            pin.abaInParallel(threads, pool, qT, vT, tauT, out)
+
+    methods = {
+        "exochain simulate_batch": lambda: exo_batch(case, q0s, v0s, steps, threads),
+        "exochain general loop (before)": lambda: exo_batch_general(case, q0s, v0s, steps, threads),
+        "MuJoCo rollout": lambda: rollout(initial),
+        "pin.abaInParallel alone": aba_only,
+    }
+    times = _timing.interleaved(methods, repeats=repeats)
+    fast = exo_batch(case, q0s, v0s, steps, threads)
+    general = exo_batch_general(case, q0s, v0s, steps, threads)
+    rollout(initial)
+    picked = [0, members // 2, members - 1]
+    single_diff = max(
+        float(np.abs(exo_single(case, q0s[b], v0s[b], steps).q - fast.q[b]).max()) for b in picked
+    )
+    agreement = {
+        "exochain batch vs rollout, max |q| diff": float(
+            np.abs(fast.q[:, 1:] - rollout.qpos()).max()
+        ),
+        "exochain batch vs rollout, max |v| diff": float(
+            np.abs(fast.v[:, 1:] - rollout.qvel()).max()
+        ),
+        "batch members vs single runs, max |q| diff": single_diff,
+        "fast path == general loop (bitwise)": bool(
+            np.array_equal(fast.q, general.q) and np.array_equal(fast.tau, general.tau)
+        ),
+        "members": members,
+        "steps": steps,
+        "threads": threads,
+    }
+    rollout.close()
+    rows = {k: _timing.summary(t, per=steps * members, scale=1e9) for k, t in times.items()}
+    return {"model": name, "unit": "ns/trajectory-step", "rows": rows, "agreement": agreement}

@@ -1,0 +1,77 @@
+"""Straps: torsional spring-dampers between a human segment and its exoskeleton segment."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from exochain.chain import Chain
+from exochain.errors import ParameterError
+from exochain.forces.force import Force
+
+
+class Strap(Force):
+    """Spring-dampers on the differences of paper coordinates (absolute angles), in pairs.
+
+    For each pair (human, exoskeleton) with stiffness ``c`` (N m/rad) and damping ``d``
+    (N m s/rad), the strap angle is ``s = phi_exo - phi_human`` and the strap torque on the
+    exoskeleton segment is ``tau = -c s - d s'``; the human segment gets ``-tau``. Straps hold
+    no energy at ``s = 0``; `potential` gives their stored energy (``Trajectory.potential``
+    counts `Spring` forces only).
+
+    Args:
+        pairs: ``(human, exo, stiffness, damping)`` per strap, the names paper coordinates.
+    """
+
+    def __init__(self, pairs: Sequence[tuple[str, str, float, float]]) -> None:
+        super().__init__(coords="paper")
+        checked = []
+        for pair in pairs:
+            human, exo, stiffness, damping = pair
+            for label, value in (("stiffness", stiffness), ("damping", damping)):
+                if not (np.isfinite(value) and value >= 0):
+                    raise ParameterError(
+                        f"strap {exo!r}-{human!r} {label}={value!r}: accepted: a finite value >= 0"
+                    )
+            checked.append((str(human), str(exo), float(stiffness), float(damping)))
+        self.pairs = tuple(checked)
+        self.human = self.exo = np.zeros(0, dtype=int)
+        self.stiffness = self.damping = np.zeros(0)
+
+    def _bind(self, chain: Chain, batch: int) -> None:
+        names = chain.coordinate_names("paper")
+        for human, exo, _, _ in self.pairs:
+            for name in (human, exo):
+                if name not in names:
+                    raise ParameterError(
+                        f"strap names coordinate {name!r}, which {chain.name} does not have; "
+                        f"accepted: {', '.join(names)}"
+                    )
+        self.human = np.array([names.index(p[0]) for p in self.pairs], dtype=int)
+        self.exo = np.array([names.index(p[1]) for p in self.pairs], dtype=int)
+        self.stiffness = np.array([p[2] for p in self.pairs])
+        self.damping = np.array([p[3] for p in self.pairs])
+
+    def torque(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """Return the strap torques on the exoskeleton segments, (..., n_straps), N m."""
+        angle = q[..., self.exo] - q[..., self.human]
+        rate = v[..., self.exo] - v[..., self.human]
+        return -self.stiffness * angle - self.damping * rate
+
+    def potential(self, q: np.ndarray) -> np.ndarray:
+        """Return the energy held by the strap springs, (...,), J, for paper coordinates q."""
+        angle = q[..., self.exo] - q[..., self.human]
+        return 0.5 * np.sum(self.stiffness * angle**2, axis=-1)
+
+    def __call__(self, t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """Return the generalized force (B, n) of the straps in paper coordinates."""
+        tau = self.torque(q, v)
+        out = np.zeros_like(v)
+        for k, (human, exo) in enumerate(zip(self.human, self.exo, strict=True)):
+            out[:, exo] += tau[:, k]  # a segment may carry several straps
+            out[:, human] -= tau[:, k]
+        return out
+
+    def __repr__(self) -> str:
+        return f"Strap({list(self.pairs)!r})"

@@ -1,0 +1,420 @@
+"""Third-party limb models: keep some joints, lock the rest, mount the limb on an exochain base.
+
+`mount` takes any URDF (e.g. example-robot-data's 36-DOF ``human.urdf``), keeps the chosen
+joints (e.g. both hips' flexion and both knees), locks every other joint at a reference posture
+and hangs the limb from one of exochain's bases (``urdf/limb_mount.urdf.xacro``): the sliding
+hip of models 1/2, the planar hip of model 3, or a hip fixed to the world. The locked upper body
+becomes part of the base: Pinocchio's ``buildReducedModel`` merges each locked subtree's inertia
+into the body above it, so the total mass is kept.
+
+`reduce_chain` does the locking for any `Chain`: the model by ``pin.buildReducedModel`` (visual
+geometry reduced too), and its URDF by `locked_urdf`, which turns each locked joint into a fixed
+joint whose origin includes the locked angle. The reduced chain's ``urdf`` therefore describes
+the reduced model itself, so other parsers (MuJoCo) load the same dynamics from it.
+
+Orientation: exochain's gravity is along world ``-z`` and its profile view looks along world
+``y``. ``human.urdf`` follows the ISB convention (``y`` up, ``z`` lateral); ``up="auto"`` finds
+the limb's up axis as the side opposite to where the kept joints' subtrees hang, and the mount
+turns it to world ``z`` with the first kept revolute axis along world ``-y`` (so that joint
+turns counterclockwise in the profile view, like exochain's legs). For ``human.urdf`` that is
+``rpy = (pi/2, 0, 0)``; its ``*_hip_Z`` (flexion) and ``*_knee_Z`` axes then all lie along
+world ``y``: a planar chain with paper coordinates.
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from exochain import _resources, _xacro
+from exochain.chain import Chain
+from exochain.errors import ModelError, ParameterError
+from exochain.loading import _check_builtin, _urdf_text, build_chain
+from exochain.passive import parse_passive
+
+BASES = ("slider", "planar", "fixed")
+BASE_JOINTS = {"slider": ("base_x",), "planar": ("base_x", "base_y", "base_phi"), "fixed": ()}
+BASE_PARAMS = {
+    "slider": ("m0", "c_x", "k0", "hip_width"),
+    "planar": (
+        "m0",
+        "J",
+        "carriage_mass",
+        "c_x",
+        "c_y",
+        "c_phi",
+        "k_x",
+        "k_y",
+        "k_phi",
+        "hip_width",
+    ),
+    "fixed": ("m0",),
+}
+UP_AXES = ("auto", "x", "y", "z", "-x", "-y", "-z")
+LIMITS = ("free", "urdf")
+_FREE_LIMIT = 2 * math.pi  # |q| bound of a kept revolute joint with limits="free", rad
+_MOVABLE = ("revolute", "continuous", "prismatic", "floating", "planar")
+_JOINT_DETAILS = ("axis", "limit", "dynamics", "mimic", "safety_controller", "calibration")
+
+
+def mount(
+    source: str | Path,
+    keep: Sequence[str],
+    *,
+    base: str = "slider",
+    up: str = "auto",
+    rpy: Sequence[float] | None = None,
+    posture: Mapping[str, float] | None = None,
+    limits: str = "free",
+    g: float = 9.81,
+    package_dirs: tuple[str | Path, ...] = (),
+    urdf_args: Mapping[str, object] | None = None,
+    **base_params: float,
+) -> Chain:
+    """Mount a limb model on an exochain base, keeping ``keep`` and locking its other joints.
+
+    Args:
+        source: A ``.urdf`` or ``.urdf.xacro`` path, or a URDF string.
+        keep: Names of the limb's joints that stay movable (e.g. ``("left_hip_Z",
+            "left_knee_Z", "right_hip_Z", "right_knee_Z")``).
+        base: ``"slider"`` (a horizontally sliding hip, ``x``), ``"planar"`` (``x, y, phi``) or
+            ``"fixed"`` (no base coordinate).
+        up: The limb's up axis in its root frame (``"y"`` for ``human.urdf``), or ``"auto"``.
+        rpy: The root link's roll, pitch, yaw on the hip instead of ``up`` (rad).
+        posture: Angles (rad) or displacements (m) of locked one-DOF joints, by name; the others
+            are locked at Pinocchio's neutral configuration (0).
+        limits: ``"free"``: kept revolute joints turn in [-2 pi, 2 pi] (exochain models no joint
+            stops, so a URDF limit would only stop the simulation); ``"urdf"``: the URDF's.
+        g: Gravitational acceleration, m/s^2, along world ``-z``.
+        package_dirs: Extra folders for ``package://`` URIs.
+        urdf_args: xacro arguments of a ``.urdf.xacro`` source.
+        **base_params: The base's parameters: ``m0`` (the hip's own mass, kg, default 0: the
+            locked body is the base), ``c_x`` and ``k0`` (slider), ``J``, ``carriage_mass``,
+            ``c_x c_y c_phi k_x k_y k_phi`` (planar), ``hip_width`` (its drawing only).
+
+    Returns:
+        The reduced, mounted `Chain`: the base joints, then the kept joints in URDF order. Its
+        ``urdf`` is the reduced model's (locked joints fixed at the posture).
+
+    Raises:
+        ParameterError: A joint in ``keep`` or ``posture`` the URDF does not have (the message
+            lists those it has), an unknown base, axis, limits option or base parameter.
+        ModelError: An unreadable source, clashing link names, a non-physical inertia.
+    """
+    base = _choice("base", base, BASES)
+    up = _choice("up", up, UP_AXES)
+    limits = _choice("limits", limits, LIMITS)
+    accepted = BASE_PARAMS[base]
+    for name in base_params:
+        if name not in accepted:
+            raise ParameterError(
+                f"unknown parameter {name!r} for base {base!r}; accepted: {', '.join(accepted)}"
+            )
+    _check_builtin(dict(base_params))
+    text, label, _ = _urdf_text(source, dict(urdf_args or {}))
+    limb = _parse(text, label)
+    robot = limb.get("name", "limb")
+    joints = movable_joints(text)
+    keep = _check_names("keep", keep, joints, robot)
+    posture = dict(posture or {})
+    _check_names("posture", list(posture), [j for j in joints if j not in keep], robot)
+    if limits == "free":
+        _free_limits(limb, keep)
+    if rpy is None:
+        rpy = _upright_rpy(text, keep, posture, up)
+    elif len(rpy) != 3 or not all(math.isfinite(float(a)) for a in rpy):
+        raise ParameterError(f"rpy={rpy!r}: accepted: three finite angles (rad)")
+    args: dict[str, object] = {
+        "base": base,
+        "root": _root_link(limb, label),
+        "roll": float(rpy[0]),
+        "pitch": float(rpy[1]),
+        "yaw": float(rpy[2]),
+        **base_params,
+    }
+    mount_xacro = _resources.urdf_dir() / "limb_mount.urdf.xacro"
+    merged = _merge(ET.fromstring(_xacro.render(mount_xacro, args)), limb, f"{robot}_{base}")
+    declared = _xacro.declared_args(mount_xacro)
+    params = {k: v for k, v in declared.items() if k in accepted} | _as_text(args)
+    full = build_chain(merged, source=label, params=params, g=g, package_dirs=package_dirs)
+    return reduce_chain(full, (*BASE_JOINTS[base], *keep), posture=posture)
+
+
+def reduce_chain(
+    chain: Chain, keep: Sequence[str], *, posture: Mapping[str, float] | None = None
+) -> Chain:
+    """Lock every joint of ``chain`` but ``keep`` (e.g. a sliding hip's ``base_x``: a fixed hip).
+
+    Args:
+        chain: Any chain.
+        keep: The joints that stay movable (any order; the chain's order is kept).
+        posture: Values of locked one-DOF joints (rad or m), by name; the others at neutral.
+
+    Returns:
+        The reduced `Chain`: its model by ``pin.buildReducedModel`` (visuals too), its ``urdf``
+        by `locked_urdf`, its passive elements those of the kept joints.
+
+    Raises:
+        ParameterError: A name in ``keep`` or ``posture`` that is not a joint of the chain to
+            keep or to lock, or a posture for a multi-DOF joint.
+    """
+    model = chain.model
+    names = chain.joint_names
+    keep = _check_names("keep", keep, names, chain.name)
+    posture = dict(posture or {})
+    locked_names = [n for n in names if n not in keep]
+    _check_names("posture", list(posture), locked_names, chain.name)
+    q_ref = pin.neutral(model)
+    values = {}
+    for name in locked_names:
+        joint = model.getJointId(name)
+        value = float(posture.get(name, 0.0))
+        if not math.isfinite(value):
+            raise ParameterError(f"posture {name}={value!r}: accepted: a finite number")
+        if model.nqs[joint] == 1:
+            q_ref[model.idx_qs[joint]] = value
+        elif model.nqs[joint] == 2 and model.nvs[joint] == 1:  # continuous: (cos, sin)
+            q_ref[model.idx_qs[joint] : model.idx_qs[joint] + 2] = (
+                math.cos(value),
+                math.sin(value),
+            )
+        elif name in posture:
+            raise ParameterError(
+                f"posture {name}={value!r}: {name!r} has {model.nvs[joint]} DOF; accepted: "
+                "postures of one-DOF joints (the others lock at neutral)"
+            )
+        values[name] = value
+    ids = [model.getJointId(n) for n in locked_names]
+    reduced, visual = pin.buildReducedModel(model, chain.visual_model, ids, q_ref)
+    reduced.gravity = model.gravity
+    urdf = locked_urdf(chain.urdf, values)
+    kept = tuple(reduced.names[1:])
+    if kept != tuple(n for n in names if n in keep):
+        raise ModelError(f"{chain.name}: the reduced joints {list(kept)} are not those kept")
+    passive = parse_passive(urdf, list(kept), np.array(reduced.damping))
+    return Chain(
+        name=chain.name,
+        model=reduced,
+        visual_model=visual,
+        passive=passive,
+        urdf=urdf,
+        params={**chain.params, "keep": ",".join(n for n in names if n in keep)},
+        source=chain.source,
+    )
+
+
+def locked_urdf(urdf: str, locked: Mapping[str, float]) -> str:
+    """Return ``urdf`` with each joint in ``locked`` fixed at its value (rad or m).
+
+    A revolute or continuous joint's origin is composed with the rotation by its value about
+    its axis, a prismatic one's with the translation; floating and planar joints lock at the
+    identity. Extension elements (``<exochain>``, ``<exoskeleton>``) that name a locked joint
+    are dropped.
+    """
+    root = _parse(urdf, "the URDF")
+    found = set()
+    for joint in root.findall("joint"):
+        name = joint.get("name", "")
+        if name not in locked:
+            continue
+        found.add(name)
+        kind = joint.get("type", "")
+        placement = _origin(joint)
+        axis = _axis(joint)
+        value = float(locked[name])
+        if kind in ("revolute", "continuous"):
+            placement = placement * pin.SE3(pin.exp3(axis * value), np.zeros(3))
+        elif kind == "prismatic":
+            placement = placement * pin.SE3(np.eye(3), axis * value)
+        joint.set("type", "fixed")
+        for tag in _JOINT_DETAILS:
+            for element in joint.findall(tag):
+                joint.remove(element)
+        _set_origin(joint, placement)
+    missing = sorted(set(locked) - found)
+    if missing:
+        raise ParameterError(f"locked joint {missing[0]!r} is not in the URDF")
+    for tag in ("exochain", "exoskeleton"):
+        for extension in root.findall(tag):
+            for element in list(extension):
+                named = {element.get(k) for k in ("joint", "human", "exo")} - {None}
+                if named & set(locked):
+                    extension.remove(element)
+    ET.indent(root, space="  ")
+    return '<?xml version="1.0"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
+
+
+def movable_joints(urdf: str) -> tuple[str, ...]:
+    """Return the names of the non-fixed joints of a URDF document, in document order."""
+    root = _parse(urdf, "the URDF")
+    return tuple(j.get("name", "") for j in root.findall("joint") if j.get("type") in _MOVABLE)
+
+
+def _choice(name: str, value: str, accepted: Sequence[str]) -> str:
+    if value not in accepted:
+        raise ParameterError(f"{name}={value!r}: accepted: {', '.join(map(repr, accepted))}")
+    return value
+
+
+def _check_names(
+    what: str, names: Sequence[str], joints: Sequence[str], robot: str
+) -> tuple[str, ...]:
+    if isinstance(names, str):
+        names = [n for n in names.split(",") if n]
+    if what == "keep" and not names:
+        raise ParameterError(f"keep is empty; accepted: joints of {robot}: {', '.join(joints)}")
+    for name in names:
+        if name not in joints:
+            raise ParameterError(
+                f"{what} names joint {name!r}, which {robot} does not have; its "
+                f"{'movable ' if what == 'keep' else 'lockable '}joints: {', '.join(joints)}"
+            )
+    if len(set(names)) != len(names):
+        raise ParameterError(f"{what} names a joint twice: {list(names)}")
+    return tuple(j for j in joints if j in names)
+
+
+def _parse(urdf: str, label: str) -> ET.Element:
+    try:
+        root = ET.fromstring(urdf)
+    except ET.ParseError as exc:
+        raise ModelError(f"malformed URDF XML in {label}: {exc}") from None
+    if root.tag != "robot":
+        raise ModelError(f"{label}: root element is <{root.tag}>; accepted: <robot>")
+    return root
+
+
+def _root_link(root: ET.Element, label: str) -> str:
+    links = [link.get("name", "") for link in root.findall("link")]
+    children = {c.get("link") for j in root.findall("joint") for c in j.findall("child")}
+    roots = [name for name in links if name not in children]
+    if len(roots) != 1:
+        raise ModelError(f"{label}: {len(roots)} root links {roots}; accepted: exactly one")
+    return roots[0]
+
+
+def _merge(mount_root: ET.Element, limb: ET.Element, name: str) -> str:
+    """Append the limb's elements to the mount's document; refuse clashing names.
+
+    Links and joints share one namespace: Pinocchio names a frame after each.
+    """
+    names = [
+        {e.get("name", "") for t in ("link", "joint") for e in r.findall(t)}
+        for r in (mount_root, limb)
+    ]
+    clash = sorted(names[0] & names[1])
+    if clash:
+        raise ModelError(
+            f"the limb's link/joint names {clash} clash with the mount's; rename them in the URDF"
+        )
+    mount_root.set("name", name)
+    for element in limb:
+        mount_root.append(element)
+    return ET.tostring(mount_root, encoding="unicode")
+
+
+def _free_limits(root: ET.Element, keep: Sequence[str]) -> None:
+    for joint in root.findall("joint"):
+        if joint.get("name") in keep and joint.get("type") == "revolute":
+            for limit in joint.findall("limit"):
+                limit.set("lower", repr(-_FREE_LIMIT))
+                limit.set("upper", repr(_FREE_LIMIT))
+
+
+def _upright_rpy(
+    urdf: str, keep: Sequence[str], posture: Mapping[str, float], up: str
+) -> tuple[float, float, float]:
+    """Roll, pitch, yaw that turn the limb's up axis to world z and its flexion axis to -y."""
+    try:
+        model = pin.buildModelFromXML(urdf)
+    except (RuntimeError, ValueError) as exc:
+        raise ModelError(f"Pinocchio cannot read the limb: {str(exc).strip()[:200]}") from None
+    data = model.createData()
+    q = pin.neutral(model)
+    for name, value in posture.items():
+        joint = model.getJointId(name)
+        if model.nqs[joint] == 1:
+            q[model.idx_qs[joint]] = value
+    pin.centerOfMass(model, data, q, True)
+    pin.computeJointJacobians(model, data, q)
+    jacobian = np.asarray(data.J).reshape(6, model.nv)
+    ids = [model.getJointId(n) for n in keep]
+    if up == "auto":
+        top = [j for j in ids if not _has_ancestor(model, j, ids)]
+        hang = sum(data.mass[j] * (data.com[j] - data.oMi[j].translation) for j in top)
+        if np.linalg.norm(hang) < 1e-9:
+            raise ParameterError("up='auto' cannot tell which way the kept joints hang; give up=")
+        axes = np.vstack([np.eye(3), -np.eye(3)])
+        u = axes[int(np.argmax(-(axes @ hang)))]
+    else:
+        u = np.eye(3)["xyz".index(up[-1])] * (-1.0 if up.startswith("-") else 1.0)
+    axis = np.zeros(3)
+    for joint in ids:
+        column = jacobian[3:, model.idx_vs[joint]]
+        if model.nvs[joint] == 1 and np.linalg.norm(column) > 0.5:
+            axis = column - np.dot(column, u) * u
+            break
+    if np.linalg.norm(axis) < 0.5:  # no kept revolute joint across the up axis: any lateral
+        axis = np.eye(3)[int(np.argmin(np.abs(u)))]
+        axis -= np.dot(axis, u) * u
+    a = axis / np.linalg.norm(axis)
+    f = np.cross(u, a)
+    world = np.column_stack([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])
+    rotation = world @ np.column_stack([f, a, u]).T
+    roll, pitch, yaw = (float(x) + 0.0 for x in pin.rpy.matrixToRpy(rotation))  # no -0.0
+    return roll, pitch, yaw
+
+
+def _has_ancestor(model: pin.Model, joint: int, among: Sequence[int]) -> bool:
+    parent = model.parents[joint]
+    while parent > 0:
+        if parent in among:
+            return True
+        parent = model.parents[parent]
+    return False
+
+
+def _floats(text: str | None, default: tuple[float, float, float]) -> np.ndarray:
+    if not text:
+        return np.array(default, dtype=float)
+    try:
+        values = np.array([float(x) for x in text.split()], dtype=float)
+    except ValueError:
+        raise ModelError(f"URDF vector {text!r} is not three numbers") from None
+    if values.shape != (3,):
+        raise ModelError(f"URDF vector {text!r} is not three numbers")
+    return values
+
+
+def _origin(joint: ET.Element) -> pin.SE3:
+    origin = joint.find("origin")
+    xyz = _floats(None if origin is None else origin.get("xyz"), (0.0, 0.0, 0.0))
+    rpy = _floats(None if origin is None else origin.get("rpy"), (0.0, 0.0, 0.0))
+    return pin.SE3(pin.rpy.rpyToMatrix(*rpy), xyz)
+
+
+def _axis(joint: ET.Element) -> np.ndarray:
+    element = joint.find("axis")
+    axis = _floats(None if element is None else element.get("xyz"), (1.0, 0.0, 0.0))
+    norm = np.linalg.norm(axis)
+    if norm == 0:
+        raise ModelError(f"joint {joint.get('name')!r} has a zero axis")
+    return axis / norm
+
+
+def _set_origin(joint: ET.Element, placement: pin.SE3) -> None:
+    origin = joint.find("origin")
+    if origin is None:
+        origin = ET.SubElement(joint, "origin")
+    rpy = pin.rpy.matrixToRpy(placement.rotation)
+    origin.set("xyz", " ".join(repr(float(x)) for x in placement.translation))
+    origin.set("rpy", " ".join(repr(float(x)) for x in rpy))
+
+
+def _as_text(values: Mapping[str, object]) -> dict[str, str]:
+    return {k: _xacro.format_value(v) for k, v in values.items()}

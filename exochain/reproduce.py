@@ -1,0 +1,346 @@
+"""Reproduce the paper's figures: run every scenario, write its figure, data and playback.
+
+For every scenario NAME, `reproduce` writes into the output folder
+
+- ``NAME.png``: the paper-like figure (`exochain.figures.scenario_figure`);
+- ``NAME.json``: the model, its parameters by the paper's symbols, the coordinates, the force
+  vectors ``relay``, ``damping``, ``stiffness`` (one value per paper coordinate: exactly what
+  ran), ``q0``, ``v0``, the run options and the synchronization results and claim checks;
+- ``NAME.npz``: ``t``, ``q``, ``v`` in paper coordinates, ``coords`` and ``meta`` (JSON: the
+  model and its `load_model` parameters), enough for `read_npz` to rebuild the chain;
+- ``NAME.html``: a self-contained meshcat playback with the phase difference as overlay;
+
+and ``summary.json``, the table's rows. Every file is written atomically (a temporary file
+renamed into place), so a failure leaves no half-written file.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import math
+import os
+import sys
+import uuid
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from exochain.errors import ExochainError, PlaybackError
+from exochain.scenario import (
+    ScenarioError,
+    ScenarioRun,
+    available_scenarios,
+    load_scenario,
+    run_scenario,
+)
+from exochain.trajectory import Trajectory
+
+DEFAULT_OUT = "exochain-output"
+SUMMARY_KEYS = (
+    "figure",
+    "model",
+    "claimed_mode",
+    "measured_mode",
+    "phase_difference_deg",
+    "locking_value",
+    "time_to_sync_s",
+    "agrees",
+)
+
+
+def _finite(value: float | None) -> float | None:
+    return None if value is None or not math.isfinite(value) else float(value)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Row:
+    """One row of the reproduction table.
+
+    Attributes:
+        figure: The scenario name, e.g. ``"fig2"``.
+        label: The paper's label, e.g. ``"Fig. 2"``.
+        model: The builtin model.
+        claim: The paper's claim in words.
+        claimed_mode: The claimed mode.
+        measured_mode: The measured mode over the analysis window.
+        phase_difference_deg: The mean phase difference, deg (None if decayed).
+        locking_value: The locking value R (None if decayed).
+        time_to_sync_s: The time to synchronization, s (None if not synchronized at the end).
+        agrees: Whether every part of the claim holds.
+    """
+
+    figure: str
+    label: str
+    model: str
+    claim: str
+    claimed_mode: str
+    measured_mode: str
+    phase_difference_deg: float | None
+    locking_value: float | None
+    time_to_sync_s: float | None
+    agrees: bool
+
+    @classmethod
+    def from_run(cls, run: ScenarioRun) -> Row:
+        """The row of a scenario run."""
+        s, scenario = run.sync, run.scenario
+        return cls(
+            figure=scenario.name,
+            label=scenario.label,
+            model=scenario.model,
+            claim=scenario.claim.text,
+            claimed_mode=scenario.claim.mode.value,
+            measured_mode=s.mode.value,
+            phase_difference_deg=_finite(s.phase_difference_deg),
+            locking_value=_finite(s.locking_value),
+            time_to_sync_s=_finite(s.time_to_sync_s),
+            agrees=run.agrees,
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        """The row as ``summary.json`` holds it: `SUMMARY_KEYS` and the claim's words."""
+        return {**{key: getattr(self, key) for key in SUMMARY_KEYS}, "claim": self.claim}
+
+
+def format_table(rows: Sequence[Row]) -> str:
+    """Return the rows as a Markdown table (the one the README shows)."""
+
+    def number(value: float | None, digits: int) -> str:
+        return "-" if value is None else f"{value:.{digits}f}"
+
+    lines = [
+        "| figure | model | paper's claim | measured mode | phase difference (deg) "
+        "| locking value | time to sync (s) | agrees |",
+        "|---|---|---|---|---:|---:|---:|---|",
+    ]
+    for r in rows:
+        cells = [
+            f"{r.label} (`{r.figure}`)",
+            r.model,
+            r.claim,
+            r.measured_mode,
+            number(r.phase_difference_deg, 1),
+            number(r.locking_value, 3),
+            number(r.time_to_sync_s, 1),
+            "yes" if r.agrees else "no",
+        ]
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def record(run: ScenarioRun) -> dict[str, Any]:
+    """The contents of ``NAME.json`` for a scenario run (JSON-ready: NaN as None)."""
+    scenario = run.scenario
+    claim = scenario.claim
+    return {
+        "name": scenario.name,
+        "figure": scenario.label,
+        "title": scenario.title,
+        "scenario_file": scenario.path.name,
+        "model": scenario.model,
+        "preset": scenario.preset,
+        "body": dict(scenario.body),
+        "source": scenario.source,
+        "params": scenario.paper_params(),
+        "coords": list(scenario.coords),
+        "relay": list(scenario.relay),
+        "damping": list(scenario.damping),
+        "stiffness": list(scenario.stiffness),
+        "q0": list(scenario.q0),
+        "v0": list(scenario.v0),
+        "dt": scenario.dt,
+        "t_end": scenario.t_end,
+        "integrator": scenario.integrator,
+        "record_every": scenario.record_every,
+        "forces": "Q_i = relay_i sign(q_i') - damping_i q_i' - stiffness_i q_i (paper coordinates)",
+        "analysis": {
+            "pair": list(scenario.pair),
+            "method": scenario.method,
+            "window": None if scenario.window is None else list(scenario.window),
+        },
+        "claim": {
+            "mode": claim.mode.value,
+            "text": claim.text,
+            "note": claim.note.strip(),
+            **{
+                key: getattr(claim, key)
+                for key in (
+                    "max_time_to_sync_s",
+                    "max_record_locking",
+                    "max_amplitude_fraction",
+                    "min_amplitude_fraction",
+                )
+                if getattr(claim, key) is not None
+            },
+        },
+        "sync": run.sync.to_dict(),
+        "also": [{"pair": list(pair), "sync": result.to_dict()} for pair, result in run.also],
+        "record_locking": _finite(run.record_locking),
+        "amplitude_fraction": [_finite(f) for f in run.amplitude_fraction],
+        "checks": dict(run.checks),
+        "agrees": run.agrees,
+    }
+
+
+def npz_bytes(run: ScenarioRun) -> bytes:
+    """The contents of ``NAME.npz``: paper-coordinate ``t, q, v``, ``coords`` and ``meta``."""
+    scenario, traj = run.scenario, run.trajectory
+    meta = {
+        "name": scenario.name,
+        "figure": scenario.label,
+        "model": scenario.model,
+        "load_params": dict(scenario.params),
+        "coords": list(scenario.coords),
+        "dt": scenario.dt,
+        "record_every": scenario.record_every,
+        "integrator": scenario.integrator,
+    }
+    buffer = io.BytesIO()
+    np.savez_compressed(
+        buffer,
+        t=np.asarray(traj.t),
+        q=np.asarray(traj.q_paper),
+        v=np.asarray(traj.v_paper),
+        coords=np.array(scenario.coords),
+        meta=np.array(json.dumps(meta)),
+    )
+    return buffer.getvalue()
+
+
+def read_npz(path: str | Path) -> tuple[Any, Trajectory]:
+    """Rebuild the chain and trajectory of a ``NAME.npz`` written by `reproduce`.
+
+    Returns:
+        ``(chain, trajectory)``, the trajectory in joint and paper coordinates.
+
+    Raises:
+        PlaybackError: The file is missing, not an exochain reproduction, or inconsistent.
+    """
+    from exochain.loading import load_model
+
+    path = Path(path)
+    try:
+        with np.load(path, allow_pickle=False) as npz:
+            missing = [k for k in ("t", "q", "v", "coords", "meta") if k not in npz.files]
+            if missing:
+                raise PlaybackError(f"{path.name}: not an exochain reproduction: no {missing[0]!r}")
+            t, q, v = (np.asarray(npz[k], dtype=float) for k in ("t", "q", "v"))
+            coords = tuple(str(c) for c in npz["coords"])
+            meta = json.loads(str(npz["meta"]))
+    except (OSError, ValueError, KeyError) as exc:
+        raise PlaybackError(f"cannot read {str(path)!r}: {exc}") from None
+    chain = load_model(meta["model"], **meta["load_params"])
+    if chain.paper.names != coords or q.shape != v.shape or q.shape != (t.size, len(coords)):
+        raise PlaybackError(
+            f"{path.name}: q {q.shape}, v {v.shape}, t {t.shape} and coords {coords} do not fit "
+            f"{chain.name} ({', '.join(chain.paper.names)})"
+        )
+    joint_q, joint_v = chain.from_paper(q), chain.from_paper(v)
+    traj = Trajectory(
+        t=t,
+        q=joint_q,
+        v=joint_v,
+        tau=np.zeros_like(joint_v),
+        q_paper=q,
+        v_paper=v,
+        joint_names=chain.joint_names,
+        paper_names=chain.paper.names,
+        meta=meta,
+    )
+    return chain, traj
+
+
+def write_atomic(path: Path, data: bytes) -> Path:
+    """Write ``data`` to ``path`` through a temporary file renamed into place."""
+    tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex[:8]}.part")
+    try:
+        with tmp.open("xb") as handle:
+            handle.write(data)
+            handle.flush()
+            os.fsync(handle.fileno())
+        tmp.replace(path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise ExochainError(f"cannot write {str(path)!r}: {exc.strerror or exc}") from None
+    return path
+
+
+def _json(data: Any) -> bytes:
+    return (json.dumps(data, indent=2, allow_nan=False) + "\n").encode()
+
+
+def select(only: Sequence[str] | None) -> tuple[str, ...]:
+    """The scenario names to run: all builtin ones, or ``only`` (checked, in figure order)."""
+    available = available_scenarios()
+    if not only:
+        return available
+    unknown = [name for name in only if name not in available]
+    if unknown:
+        raise ScenarioError(f"unknown scenario {unknown[0]!r}; available: {', '.join(available)}")
+    return tuple(name for name in available if name in set(only))
+
+
+def reproduce(
+    out: str | Path = DEFAULT_OUT,
+    *,
+    only: Sequence[str] | None = None,
+    html: bool = True,
+    fps: float = 20.0,
+    progress: bool = True,
+) -> list[Row]:
+    """Run the scenarios and write their figures, data and playbacks into ``out``.
+
+    Args:
+        out: The output folder (created if missing).
+        only: Scenario names to run (default: every builtin scenario).
+        html: Write the HTML playbacks.
+        fps: Frame rate of the playbacks (fewer frames: smaller, faster files).
+        progress: Show a progress bar on stderr.
+
+    Returns:
+        The table's rows, in figure order.
+
+    Raises:
+        ScenarioError: An unknown name; a scenario that cannot be loaded or classified.
+        ExochainError: A simulation or playback failure, or a file that cannot be written.
+    """
+    from tqdm import tqdm
+
+    from exochain.figures import phase_png, scenario_png
+
+    names = select(only)
+    folder = Path(out)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ExochainError(f"cannot create {str(folder)!r}: {exc.strerror or exc}") from None
+    rows: list[Row] = []
+    bar = tqdm(names, desc="reproduce", unit="figure", file=sys.stderr, disable=not progress)
+    for name in bar:
+        bar.set_postfix_str(name)
+        try:
+            run = run_scenario(load_scenario(name))
+        except ExochainError as exc:
+            if str(exc).startswith(name):
+                raise
+            raise ExochainError(f"{name}: {exc}") from None
+        files = {
+            f"{name}.png": scenario_png(run),
+            f"{name}.json": _json(record(run)),
+            f"{name}.npz": npz_bytes(run),
+        }
+        if html:
+            from exochain.playback import to_html
+
+            to_html(
+                run.chain, run.trajectory, folder / f"{name}.html", fps=fps, overlay=phase_png(run)
+            )
+        for filename, data in files.items():
+            write_atomic(folder / filename, data)
+        rows.append(Row.from_run(run))
+    write_atomic(folder / "summary.json", _json([row.to_dict() for row in rows]))
+    return rows

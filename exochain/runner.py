@@ -1,0 +1,324 @@
+"""Simulate any chain, analyse it and write ``NAME.json``, ``NAME.npz`` and ``NAME.png``.
+
+`run` is what ``exochain run`` does: simulate from a given (or default) state, classify the
+synchronization of a pair of coordinates with `exochain.sync.analyze`, add the comfort
+measures (`exochain.comfort`) for a human-plus-exoskeleton chain, and write the summary (JSON),
+the trajectory (`Trajectory.save`), a figure of the pair's angles and rates over time (the
+paper's layout: the first link dotted) and, on request, the HTML playback. `run_limb` mounts a
+third-party limb first (`exochain.limbs.mount`).
+
+Defaults: the pair is the first two legs on the base (revolute joints on the first body that
+carries two, exoskeleton legs left out if the human has two); the legs start straight, the
+first at +0.3 rad and the second at -0.25 rad (the paper's anti-phase start with slightly
+different initial conditions), at rest.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from exochain.chain import Chain
+from exochain.comfort import Comfort, comfort
+from exochain.errors import ExochainError, ParameterError
+from exochain.exoskeleton import spec
+from exochain.forces import Force
+from exochain.simulate import simulate
+from exochain.sync import SyncResult, analyze
+from exochain.trajectory import Trajectory
+
+START = (0.3, -0.25)  # rad, the pair's initial angles
+
+
+@dataclass(frozen=True, eq=False)
+class RunResult:
+    """A run's chain, trajectory, analysis and output files.
+
+    Attributes:
+        name: The files' stem.
+        chain: The chain.
+        trajectory: The trajectory.
+        pair: The coordinates whose synchronization was measured (None: no pair).
+        sync: Their synchronization (None if there is no pair or it cannot be classified).
+        sync_error: Why ``sync`` is None, if it is.
+        comfort: The comfort measures of a human-plus-exoskeleton chain, else None.
+        files: Paths written, by kind (``json``, ``npz``, ``png``, ``html``).
+    """
+
+    name: str
+    chain: Chain
+    trajectory: Trajectory
+    pair: tuple[str, str] | None
+    sync: SyncResult | None
+    sync_error: str | None
+    comfort: Comfort | None
+    files: Mapping[str, Path]
+
+    def to_dict(self) -> dict[str, Any]:
+        """Return the summary written to ``NAME.json``."""
+        traj, chain = self.trajectory, self.chain
+        return {
+            "name": self.name,
+            "model": {
+                "name": chain.name,
+                "source": chain.source,
+                "params": dict(chain.params),
+                "joints": list(chain.joint_names),
+                "coordinates": list(chain.coordinate_names(_coords(traj))),
+                "total_mass_kg": total_mass(chain),
+            },
+            "run": {
+                k: traj.meta.get(k) for k in ("integrator", "dt", "t_end", "record_every", "forces")
+            }
+            | {"q0": _list(_series(traj)[0][0]), "v0": _list(_series(traj)[1][0])},
+            "sync": None
+            if self.pair is None
+            else {
+                "pair": list(self.pair),
+                "result": None if self.sync is None else self.sync.to_dict(),
+                "error": self.sync_error,
+            },
+            "comfort": None if self.comfort is None else self.comfort.to_dict(),
+            "files": {k: p.name for k, p in self.files.items()},
+        }
+
+
+def total_mass(chain: Chain) -> float:
+    """Mass of every body of the chain, the ones fixed to the world included, kg."""
+    return float(sum(chain.model.inertias[i].mass for i in range(chain.model.njoints)))
+
+
+def default_pair(chain: Chain) -> tuple[str, str] | None:
+    """The first two legs on the base: revolute joints on the first body carrying two."""
+    if not chain.is_planar:
+        return None
+    model, paper = chain.model, chain.paper
+    exo = {p.exo_joint for p in spec(chain).pairs}
+    angle = {chain.joint_names[i] for i, a in enumerate(paper.is_angle) if a}
+    for parent in range(model.njoints):
+        legs = [model.names[j] for j in range(1, model.njoints) if model.parents[j] == parent]
+        legs = [j for j in legs if j in angle]
+        human = [j for j in legs if j not in exo]
+        chosen = human if len(human) >= 2 else legs
+        if len(chosen) >= 2:
+            names = dict(zip(chain.joint_names, paper.names, strict=True))
+            return names[chosen[0]], names[chosen[1]]
+    return None
+
+
+def default_state(
+    chain: Chain, pair: tuple[str, str] | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """Paper coordinates and rates of the default start: straight legs, the pair at `START`."""
+    pair = pair or default_pair(chain)
+    q = np.zeros(chain.nv)
+    if pair is not None:
+        for name, angle in zip(pair, START, strict=True):
+            i = chain.paper.names.index(name)
+            q[i] = angle / chain.paper.T[i, i]
+    return chain.to_paper(q), np.zeros(chain.nv)
+
+
+def run(
+    chain: Chain,
+    *,
+    out: str | Path,
+    name: str | None = None,
+    q0: npt.ArrayLike | Mapping[str, float] | None = None,
+    v0: npt.ArrayLike | Mapping[str, float] | None = None,
+    forces: Sequence[Force] = (),
+    actuators: Sequence[Force] = (),
+    t_end: float = 10.0,
+    dt: float = 1e-3,
+    integrator: str = "semi-implicit",
+    coords: str = "paper",
+    pair: tuple[str, str] | None = None,
+    method: str = "state",
+    html: bool = False,
+) -> RunResult:
+    """Simulate ``chain``, analyse the run and write its files into ``out``.
+
+    Args:
+        chain: Any chain (``coords="paper"`` needs a planar one).
+        out: Output folder (created).
+        name: File stem (default: the chain's name).
+        q0: Initial coordinates in ``coords``: an (n,) array or values by coordinate name (the
+            others from the default start); default: `default_state`.
+        v0: Initial rates, likewise (default: at rest).
+        forces: Forces on the chain besides the model file's (human muscles, perturbations).
+        actuators: The exoskeleton's actuators: simulated too, and their work reported.
+        t_end: Duration, s.
+        dt: Time step, s.
+        integrator: As in `exochain.simulate`.
+        coords: ``"paper"`` or ``"joint"``: the coordinates of q0, v0, the pair and the figure.
+        pair: Two coordinates whose synchronization is measured (default: `default_pair`).
+        method: The phase method of `exochain.sync.analyze`.
+        html: Also write ``NAME.html``, the playback with the figure as overlay.
+
+    Returns:
+        The `RunResult`.
+
+    Raises:
+        CoordinatesError: Paper coordinates on a non-planar chain.
+        ParameterError: A bad state, pair or option.
+        SimulationDiverged: The simulation diverged.
+    """
+    names = chain.coordinate_names(coords)  # raises CoordinatesError for a non-planar chain
+    if pair is None and coords == "paper":
+        pair = default_pair(chain)
+    if pair is not None:
+        for label in pair:
+            if label not in names:
+                raise ParameterError(
+                    f"pair names coordinate {label!r}, which {chain.name} does not have in "
+                    f"{coords} coordinates; accepted: {', '.join(names)}"
+                )
+    if coords == "paper":
+        q_default, v_default = default_state(chain, pair)
+    else:
+        q_default, v_default = np.zeros(chain.nv), np.zeros(chain.nv)
+    q_start = _state("q0", q0, q_default, names)
+    v_start = _state("v0", v0, v_default, names)
+    traj = simulate(
+        chain,
+        q_start,
+        v_start,
+        forces=[*forces, *actuators],
+        t_end=t_end,
+        dt=dt,
+        integrator=integrator,
+        coords=coords,
+    )
+    sync_result, sync_error = None, None
+    if pair is not None:
+        q, v = _series(traj)
+        i, j = (names.index(p) for p in pair)
+        try:
+            sync_result = analyze(traj.t, q[:, i], q[:, j], v1=v[:, i], v2=v[:, j], method=method)
+        except ExochainError as exc:
+            sync_error = str(exc)
+    exo = None
+    if coords == "paper" and spec(chain).pairs:
+        exo = comfort(chain, traj, actuators=actuators, method=method)
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    stem = name or chain.name
+    files = {"npz": traj.save(folder / f"{stem}.npz")}
+    files["png"] = _figure(traj, names, pair, folder / f"{stem}.png", title=stem)
+    if html:
+        from exochain.playback import to_html
+
+        files["html"] = to_html(chain, traj, folder / f"{stem}.html", overlay=files["png"])
+    files["json"] = folder / f"{stem}.json"
+    result = RunResult(stem, chain, traj, pair, sync_result, sync_error, exo, files)
+    files["json"].write_text(json.dumps(result.to_dict(), indent=2) + "\n", encoding="utf-8")
+    return result
+
+
+def run_limb(
+    urdf: str | Path,
+    keep: Sequence[str],
+    *,
+    out: str | Path,
+    base: str = "slider",
+    mount_options: Mapping[str, Any] | None = None,
+    **options: Any,
+) -> RunResult:
+    """Mount a third-party limb (`exochain.limbs.mount`) and `run` it: the one call.
+
+    Args:
+        urdf: The limb's URDF (path or text).
+        keep: Joints kept movable.
+        out: Output folder.
+        base: ``"slider"``, ``"planar"`` or ``"fixed"``.
+        mount_options: Further `mount` keywords (``posture``, ``up``, base parameters ...).
+        **options: `run` keywords (``t_end``, ``dt``, ``forces``, ``q0`` ...).
+    """
+    from exochain.limbs import mount
+
+    chain = mount(urdf, keep, base=base, **dict(mount_options or {}))
+    return run(chain, out=out, **options)
+
+
+def _coords(traj: Trajectory) -> str:
+    return "paper" if traj.q_paper is not None else "joint"
+
+
+def _series(traj: Trajectory) -> tuple[np.ndarray, np.ndarray]:
+    if traj.q_paper is not None and traj.v_paper is not None:
+        return np.asarray(traj.q_paper), np.asarray(traj.v_paper)
+    return np.asarray(traj.q), np.asarray(traj.v)
+
+
+def _list(values: np.ndarray) -> list[float]:
+    return [float(x) for x in values]
+
+
+def _state(
+    label: str,
+    value: npt.ArrayLike | Mapping[str, float] | None,
+    default: np.ndarray,
+    names: Sequence[str],
+) -> np.ndarray:
+    if value is None:
+        return default
+    if isinstance(value, Mapping):
+        state = default.copy()
+        for key, number in value.items():
+            if key not in names:
+                raise ParameterError(
+                    f"{label} names coordinate {key!r}; accepted: {', '.join(names)}"
+                )
+            state[list(names).index(key)] = float(number)
+        return state
+    array = np.asarray(value, dtype=float)
+    if array.shape != default.shape:
+        raise ParameterError(
+            f"{label} has shape {array.shape}; accepted: {default.shape} ({', '.join(names)})"
+        )
+    return array
+
+
+def _figure(
+    traj: Trajectory,
+    names: Sequence[str],
+    pair: tuple[str, str] | None,
+    path: Path,
+    *,
+    title: str,
+) -> Path:
+    """Angles (a) and rates (b) over time: the pair (first dotted), or every coordinate.
+
+    Drawn on a matplotlib ``Figure`` with the Agg canvas, as `exochain.figures` does (no pyplot
+    state); the scenario figures there need a `ScenarioRun`, which a free run has not.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    q, v = _series(traj)
+    shown = list(pair) if pair is not None else list(names)
+    figure = Figure(figsize=(7.0, 5.0), layout="constrained")
+    FigureCanvasAgg(figure)
+    axes = figure.subplots(2, 1, sharex=True)
+    for k, label in enumerate(shown):
+        i = list(names).index(label)
+        style = ":" if k == 0 and pair is not None else "-"
+        axes[0].plot(traj.t, q[:, i], style, label=label, linewidth=1.2)
+        axes[1].plot(traj.t, v[:, i], style, label=label, linewidth=1.2)
+    axes[0].set_ylabel("angle (rad)")
+    axes[1].set_ylabel("rate (rad/s)")
+    axes[1].set_xlabel("t (s)")
+    axes[0].set_title(f"{title}: a) angles, b) rates")
+    axes[0].legend(loc="upper right", fontsize="small")
+    for axis in axes:
+        axis.grid(alpha=0.3)
+    tmp = path.with_name(f".{path.name}.part.png")
+    figure.savefig(tmp, dpi=110)
+    tmp.replace(path)
+    return path

@@ -1,0 +1,537 @@
+"""Scenarios as data: a TOML file per figure of the paper, loaded, checked and run.
+
+A scenario names a builtin model and an anthropometric preset for its masses and lengths, the
+generalized forces on the paper coordinates (``Q_i = E_i sign(q_i') - k_i q_i' - c_i q_i``, one
+value of each per coordinate), the initial state, the run, the pair of coordinates whose
+synchronization is measured and the paper's claim about it. The builtin scenarios live in
+``exochain/scenarios/*.toml`` (package data); any other ``.toml`` path loads the same way::
+
+    [figure]   label, title
+    [model]    name, preset ("paper", "distributed", "equivalent"), mass, height, sex,
+               optional [model.overrides] (parameters by symbol, e.g. m0 = 60.0)
+    [forces]   coords (optional check), relay, damping, stiffness
+    [initial]  q0, v0 (paper coordinates)
+    [run]      t_end, dt, integrator, optional record_every
+    [analysis] pair, optional also (more pairs), method, window
+    [claim]    mode, text, note, optional bounds (see `Claim`)
+
+`run_scenario` simulates with exactly those forces (``model_forces=False``) and classifies the
+pair with `exochain.sync.analyze`.
+"""
+
+from __future__ import annotations
+
+import importlib.resources
+import math
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, NoReturn
+
+import numpy as np
+
+from exochain import anthropometry
+from exochain.chain import Chain
+from exochain.errors import ExochainError
+from exochain.sync import METHODS, SyncMode, SyncResult, analyze
+from exochain.trajectory import Trajectory
+
+# The paper coordinates of each builtin model, and the paper's symbol of each force entry
+# (None: no symbol). The paper reuses E1, E2, k1, k2 for model2's second leg; exochain calls
+# them E3, E4, k3, k4 so that every entry has one name.
+COORDS = {
+    "model1": ("x", "phi1", "phi2"),
+    "model2": ("x", "phi1", "phi2", "phi3", "phi4"),
+    "model3": ("x", "y", "phi", "phi1", "phi2"),
+}
+SYMBOLS: dict[str, dict[str, tuple[str | None, ...]]] = {
+    "model1": {
+        "relay": (None, "E1", "E2"),
+        "damping": ("k0", "k1", "k2"),
+        "stiffness": ("c_x", None, None),
+    },
+    "model2": {
+        "relay": (None, "E1", "E2", "E3", "E4"),
+        "damping": ("k0", "k1", "k2", "k3", "k4"),
+        "stiffness": ("c_x", None, None, None, None),
+    },
+    "model3": {
+        "relay": (None, None, None, "E1", "E2"),
+        "damping": ("k_x", "k_y", "k_phi", "k1", "k2"),
+        "stiffness": ("c_x", "c_y", "c_phi", None, None),
+    },
+}
+FORCE_KINDS = ("relay", "damping", "stiffness")
+PRESETS = {
+    "paper": anthropometry.paper_preset,
+    "distributed": anthropometry.distributed_preset,
+    "equivalent": anthropometry.equivalent_preset,
+}
+INTEGRATORS = ("semi-implicit", "implicit-damping", "rk4", "reference")
+_KEYS = {
+    "figure": {"label", "title"},
+    "model": {"name", "preset", "mass", "height", "sex", "overrides"},
+    "forces": {"coords", *FORCE_KINDS},
+    "initial": {"q0", "v0"},
+    "run": {"t_end", "dt", "integrator", "record_every"},
+    "analysis": {"pair", "also", "method", "window"},
+    "claim": {
+        "mode",
+        "text",
+        "note",
+        "max_time_to_sync_s",
+        "max_record_locking",
+        "max_amplitude_fraction",
+        "min_amplitude_fraction",
+    },
+}
+_OPTIONAL = {"overrides", "coords", "record_every", "also", "window", "note"}
+_OPTIONAL |= {k for k in _KEYS["claim"] if k.startswith(("max_", "min_"))}
+
+
+class ScenarioError(ExochainError):
+    """A scenario cannot be found, parsed or run; the message names the file and the key."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class Claim:
+    """The paper's claim about a figure, as checks on the measured synchronization.
+
+    Attributes:
+        mode: The claimed mode over the analysis window.
+        text: The claim in words (the paper's, shortened).
+        note: How the scenario reproduces it: parameters the paper does not give, caveats.
+        max_time_to_sync_s: Synchronized within this time ("almost immediately").
+        max_record_locking: Locking value over the whole record below this ("poorly expressed").
+        max_amplitude_fraction: Each link's amplitude in the window over that in an equally long
+            window at the start is at most this ("decays", "initial attenuation").
+        min_amplitude_fraction: ... at least this ("the passive link keeps oscillating").
+    """
+
+    mode: SyncMode
+    text: str
+    note: str = ""
+    max_time_to_sync_s: float | None = None
+    max_record_locking: float | None = None
+    max_amplitude_fraction: float | None = None
+    min_amplitude_fraction: float | None = None
+
+
+@dataclass(frozen=True, kw_only=True)
+class Scenario:
+    """One figure of the paper as a simulation and a claim.
+
+    Attributes:
+        name: The file's stem, e.g. ``"fig2"``.
+        path: The TOML file.
+        label: The paper's figure label, e.g. ``"Fig. 2"``.
+        title: What the figure shows.
+        model: The builtin model.
+        preset: The anthropometric rule (a key of `PRESETS`).
+        body: Body ``mass`` (kg), ``height`` (m) and ``sex`` of the preset.
+        params: `exochain.load_model` parameters: the preset's masses, lengths (and ``J``,
+            ``com``, ``gyr``) with the overrides applied.
+        source: The preset's rule and tables.
+        coords: The paper coordinates.
+        relay: ``E_i`` per paper coordinate, N m (N for a base translation).
+        damping: ``k_i`` per paper coordinate, N m s/rad (N s/m).
+        stiffness: ``c_i`` per paper coordinate, N m/rad (N/m).
+        q0: Initial paper coordinates, m and rad.
+        v0: Initial paper velocities.
+        t_end: Duration, s.
+        dt: Time step, s (the recording interval of the ``reference`` integrator).
+        integrator: One of `INTEGRATORS`.
+        record_every: Record every k-th step.
+        pair: The two coordinates compared (the figures' first and second link).
+        also: More pairs analysed and reported (e.g. model2's shanks).
+        method: The phase method of `exochain.sync.analyze`.
+        window: The analysis window (s), or None for analyze's default (the last third).
+        claim: The paper's claim.
+    """
+
+    name: str
+    path: Path
+    label: str
+    title: str
+    model: str
+    preset: str
+    body: Mapping[str, Any]
+    params: Mapping[str, float]
+    source: str
+    coords: tuple[str, ...]
+    relay: tuple[float, ...]
+    damping: tuple[float, ...]
+    stiffness: tuple[float, ...]
+    q0: tuple[float, ...]
+    v0: tuple[float, ...]
+    t_end: float
+    dt: float
+    integrator: str
+    record_every: int
+    pair: tuple[str, str]
+    also: tuple[tuple[str, str], ...]
+    method: str
+    window: tuple[float, float] | None
+    claim: Claim
+
+    def force_vector(self, kind: str) -> tuple[float, ...]:
+        """Return the ``relay``, ``damping`` or ``stiffness`` vector."""
+        return tuple(getattr(self, kind))
+
+    def paper_params(self) -> dict[str, float]:
+        """The mechanical parameters by the paper's symbols: masses, lengths and the forces.
+
+        A force entry without a paper symbol appears as ``kind[coordinate]`` when non-zero.
+        """
+        params = dict(self.params)
+        for kind in FORCE_KINDS:
+            for coord, symbol, value in zip(
+                self.coords, SYMBOLS[self.model][kind], self.force_vector(kind), strict=True
+            ):
+                if symbol is not None:
+                    params[symbol] = value
+                elif value != 0.0:
+                    params[f"{kind}[{coord}]"] = value
+        return params
+
+
+def scenario_dir() -> Path:
+    """Return the folder of the builtin scenarios (package data)."""
+    return Path(str(importlib.resources.files("exochain"))) / "scenarios"
+
+
+def available_scenarios() -> tuple[str, ...]:
+    """Names of the builtin scenarios, sorted as the paper's figures."""
+    names = [path.stem for path in scenario_dir().glob("*.toml")]
+    return tuple(sorted(names, key=lambda n: (len(n.rstrip("abcd")), n)))
+
+
+def scenario_path(name_or_path: str | Path) -> Path:
+    """Return the TOML file of a builtin scenario name or of a ``.toml`` path."""
+    text = str(name_or_path)
+    if text.endswith(".toml") or "/" in text:
+        path = Path(text)
+        if not path.is_file():
+            raise ScenarioError(f"scenario file {text!r} not found")
+        return path
+    path = scenario_dir() / f"{text}.toml"
+    if not path.is_file():
+        raise ScenarioError(
+            f"unknown scenario {text!r}; available: {', '.join(available_scenarios())}, "
+            "or a .toml path"
+        )
+    return path
+
+
+class _Reader:
+    """Typed access to a parsed TOML document; every error names the file and the key."""
+
+    def __init__(self, path: Path, data: dict[str, Any]) -> None:
+        self.file = path.name
+        self.data = data
+        for table in data:
+            if table not in _KEYS:
+                self.fail(f"[{table}]", f"unknown table; accepted: {', '.join(_KEYS)}")
+        for table, keys in _KEYS.items():
+            section = data.get(table)
+            if not isinstance(section, dict):
+                self.fail(f"[{table}]", "missing table")
+            for key in section:
+                if key not in keys:
+                    self.fail(
+                        f"[{table}] {key}", f"unknown key; accepted: {', '.join(sorted(keys))}"
+                    )
+            for key in sorted(keys - _OPTIONAL - set(section)):
+                self.fail(f"[{table}] {key}", "missing key")
+
+    def fail(self, where: str, message: str) -> NoReturn:
+        raise ScenarioError(f"{self.file}: {where}: {message}")
+
+    def get(self, table: str, key: str, default: Any = None) -> Any:
+        return self.data[table].get(key, default)
+
+    def text(self, table: str, key: str, choices: tuple[str, ...] | None = None) -> str:
+        value = self.get(table, key, "")
+        if not isinstance(value, str):
+            self.fail(f"[{table}] {key}", f"expected a string, got {value!r}")
+        if choices is not None and value not in choices:
+            self.fail(f"[{table}] {key}", f"{value!r}; accepted: {', '.join(choices)}")
+        return value
+
+    def number(self, table: str, key: str, *, positive: bool = False) -> float:
+        value = self.get(table, key)
+        ok = isinstance(value, int | float) and not isinstance(value, bool)
+        if not ok or not math.isfinite(value) or (positive and value <= 0):
+            self.fail(
+                f"[{table}] {key}", f"expected a finite number{' > 0' * positive}, got {value!r}"
+            )
+        return float(value)
+
+    def optional_number(self, table: str, key: str) -> float | None:
+        return None if self.get(table, key) is None else self.number(table, key)
+
+    def vector(self, table: str, key: str, coords: tuple[str, ...]) -> tuple[float, ...]:
+        value = self.get(table, key)
+        ok = isinstance(value, list) and len(value) == len(coords)
+        if not ok or not all(isinstance(v, int | float) and not isinstance(v, bool) for v in value):
+            self.fail(
+                f"[{table}] {key}",
+                f"expected {len(coords)} numbers, one per coordinate ({', '.join(coords)}), "
+                f"got {value!r}",
+            )
+        if not all(math.isfinite(v) for v in value):
+            self.fail(f"[{table}] {key}", f"non-finite value in {value!r}")
+        return tuple(float(v) for v in value)
+
+    def names(self, table: str, key: str, value: Any, coords: tuple[str, ...]) -> tuple[str, str]:
+        ok = isinstance(value, list) and len(value) == 2 and all(v in coords for v in value)
+        if not ok or value[0] == value[1]:
+            self.fail(
+                f"[{table}] {key}",
+                f"expected two different coordinates of {', '.join(coords)}, got {value!r}",
+            )
+        return (value[0], value[1])
+
+
+def load_scenario(name_or_path: str | Path) -> Scenario:
+    """Load and validate a scenario: a builtin name (``"fig2"``) or a ``.toml`` path.
+
+    Raises:
+        ScenarioError: Not found, malformed TOML, a missing or unknown key or a bad value (the
+            message names the file and the key).
+    """
+    path = scenario_path(name_or_path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(f"{path.name}: malformed TOML: {exc}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ScenarioError(f"{path.name}: cannot read: {exc}") from None
+    r = _Reader(path, data)
+    model = r.text("model", "name", tuple(COORDS))
+    coords = COORDS[model]
+    declared = r.get("forces", "coords")
+    if declared is not None and list(declared) != list(coords):
+        r.fail("[forces] coords", f"{declared!r}; {model} has ({', '.join(coords)})")
+    preset_name = r.text("model", "preset", tuple(PRESETS))
+    body: dict[str, Any] = {
+        "mass": r.number("model", "mass", positive=True),
+        "height": r.number("model", "height", positive=True),
+        "sex": r.text("model", "sex"),
+    }
+    try:
+        preset = PRESETS[preset_name](
+            model, mass=body["mass"], height=body["height"], sex=body["sex"]
+        )
+    except ExochainError as exc:
+        raise ScenarioError(f"{path.name}: [model]: {exc}") from None
+    params = dict(preset.params)
+    overrides = r.get("model", "overrides", {})
+    if not isinstance(overrides, dict):
+        r.fail("[model] overrides", f"expected a table, got {overrides!r}")
+    for key in overrides:
+        if key not in params:
+            r.fail(f"[model.overrides] {key}", f"unknown parameter; accepted: {', '.join(params)}")
+        params[key] = _override(r, key, overrides)
+    integrator = r.text("run", "integrator", INTEGRATORS)
+    record_every = r.get("run", "record_every", 1)
+    if not (
+        isinstance(record_every, int) and not isinstance(record_every, bool) and record_every > 0
+    ):
+        r.fail("[run] record_every", f"expected an integer >= 1, got {record_every!r}")
+    t_end = r.number("run", "t_end", positive=True)
+    also_raw = r.get("analysis", "also", [])
+    if not isinstance(also_raw, list):
+        r.fail("[analysis] also", f"expected a list of pairs, got {also_raw!r}")
+    window = r.get("analysis", "window")
+    if window is not None:
+        ok = isinstance(window, list) and len(window) == 2
+        ok = ok and all(isinstance(w, int | float) for w in window)
+        if not ok or not 0 <= window[0] < window[1] <= t_end:
+            r.fail(
+                "[analysis] window",
+                f"expected [start, end] within [0, {t_end:g}] s, got {window!r}",
+            )
+    return Scenario(
+        name=path.stem,
+        path=path,
+        label=r.text("figure", "label"),
+        title=r.text("figure", "title"),
+        model=model,
+        preset=preset_name,
+        body=body,
+        params=params,
+        source=preset.source,
+        coords=coords,
+        relay=r.vector("forces", "relay", coords),
+        damping=r.vector("forces", "damping", coords),
+        stiffness=r.vector("forces", "stiffness", coords),
+        q0=r.vector("initial", "q0", coords),
+        v0=r.vector("initial", "v0", coords),
+        t_end=t_end,
+        dt=r.number("run", "dt", positive=True),
+        integrator=integrator,
+        record_every=record_every,
+        pair=r.names("analysis", "pair", r.get("analysis", "pair"), coords),
+        also=tuple(r.names("analysis", "also", p, coords) for p in also_raw),
+        method=r.text("analysis", "method", METHODS),
+        window=None if window is None else (float(window[0]), float(window[1])),
+        claim=Claim(
+            mode=SyncMode(r.text("claim", "mode", tuple(m.value for m in SyncMode))),
+            text=r.text("claim", "text"),
+            note=r.text("claim", "note"),
+            **{
+                key: r.optional_number("claim", key)
+                for key in _KEYS["claim"]
+                if key.startswith(("max_", "min_"))
+            },
+        ),
+    )
+
+
+def _override(r: _Reader, key: str, overrides: dict[str, Any]) -> float:
+    value = overrides[key]
+    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
+        r.fail(f"[model.overrides] {key}", f"expected a finite number, got {value!r}")
+    return float(value)
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class ScenarioRun:
+    """A scenario's trajectory, its measured synchronization and the claim's checks.
+
+    Attributes:
+        scenario: The scenario.
+        chain: The chain it ran on.
+        trajectory: The trajectory (``q_paper``, ``v_paper`` in the scenario's coordinates).
+        sync: The pair's synchronization over the analysis window.
+        also: ``(pair, result)`` for each further pair.
+        record_locking: The pair's locking value over the whole record.
+        amplitude_fraction: Per link, the amplitude in the analysis window over that in an
+            equally long window at the start.
+        checks: Each part of the claim (``"mode"`` and each bound given) and whether it holds.
+    """
+
+    scenario: Scenario
+    chain: Chain
+    trajectory: Trajectory
+    sync: SyncResult
+    also: tuple[tuple[tuple[str, str], SyncResult], ...]
+    record_locking: float
+    amplitude_fraction: tuple[float, float]
+    checks: Mapping[str, bool] = field(default_factory=dict)
+
+    @property
+    def agrees(self) -> bool:
+        """Whether every part of the claim holds."""
+        return all(self.checks.values())
+
+    def series(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """Return the paper coordinate ``name`` and its rate over time, (n_t,) each."""
+        i = self.scenario.coords.index(name)
+        q, v = self.trajectory.q_paper, self.trajectory.v_paper
+        assert q is not None and v is not None
+        return np.asarray(q[:, i]), np.asarray(v[:, i])
+
+
+def load_chain(scenario: Scenario) -> Chain:
+    """Load the scenario's chain: its model with the preset's masses and lengths only."""
+    from exochain.loading import load_model
+
+    params: dict[str, Any] = dict(scenario.params)
+    return load_model(scenario.model, **params)
+
+
+def simulate_scenario(scenario: Scenario, chain: Chain | None = None) -> Trajectory:
+    """Simulate the scenario with exactly its paper-coordinate forces."""
+    from exochain.forces import Relay, Spring, ViscousDamping
+    from exochain.simulate import simulate
+
+    chain = chain or load_chain(scenario)
+    if chain.paper.names != scenario.coords:
+        raise ScenarioError(f"{scenario.name}: {chain.name} has coordinates {chain.paper.names}")
+    forces = [
+        Relay(list(scenario.relay), coords="paper"),
+        ViscousDamping(list(scenario.damping), coords="paper"),
+        Spring(list(scenario.stiffness), coords="paper"),
+    ]
+    return simulate(
+        chain,
+        list(scenario.q0),
+        list(scenario.v0),
+        forces=forces,
+        t_end=scenario.t_end,
+        dt=scenario.dt,
+        integrator=scenario.integrator,
+        coords="paper",
+        model_forces=False,
+        record_every=scenario.record_every,
+        energy=False,
+    )
+
+
+def _analyze(
+    scenario: Scenario,
+    t: np.ndarray,
+    q: np.ndarray,
+    v: np.ndarray,
+    pair: Any,
+    window: tuple[float, float] | None,
+) -> SyncResult:
+    i, j = (scenario.coords.index(name) for name in pair)
+    try:
+        return analyze(
+            t, q[:, i], q[:, j], v1=v[:, i], v2=v[:, j], method=scenario.method, window=window
+        )
+    except ExochainError as exc:
+        raise ScenarioError(
+            f"{scenario.name}: cannot classify {pair[0]}, {pair[1]}: {exc}"
+        ) from None
+
+
+def measure(scenario: Scenario, chain: Chain, trajectory: Trajectory) -> ScenarioRun:
+    """Classify a scenario's trajectory and check the claim."""
+    t = np.asarray(trajectory.t)
+    q, v = trajectory.q_paper, trajectory.v_paper
+    assert q is not None and v is not None
+    sync = _analyze(scenario, t, q, v, scenario.pair, scenario.window)
+    also = tuple((p, _analyze(scenario, t, q, v, p, scenario.window)) for p in scenario.also)
+    record = _analyze(scenario, t, q, v, scenario.pair, (float(t[0]), float(t[-1])))
+    w0, w1 = sync.window
+    start = t <= t[0] + (w1 - w0)
+    inside = (t >= w0) & (t <= w1)
+    fractions = []
+    for name in scenario.pair:
+        x = q[:, scenario.coords.index(name)]
+        initial = float(np.ptp(x[start]))
+        fractions.append(float(np.ptp(x[inside])) / initial if initial > 0 else math.inf)
+    claim = scenario.claim
+    checks = {"mode": sync.mode is claim.mode}
+    if claim.max_time_to_sync_s is not None:
+        ts = sync.time_to_sync_s
+        checks["max_time_to_sync_s"] = ts is not None and ts <= claim.max_time_to_sync_s
+    if claim.max_record_locking is not None:
+        checks["max_record_locking"] = record.locking_value <= claim.max_record_locking
+    if claim.max_amplitude_fraction is not None:
+        checks["max_amplitude_fraction"] = max(fractions) <= claim.max_amplitude_fraction
+    if claim.min_amplitude_fraction is not None:
+        checks["min_amplitude_fraction"] = min(fractions) >= claim.min_amplitude_fraction
+    return ScenarioRun(
+        scenario=scenario,
+        chain=chain,
+        trajectory=trajectory,
+        sync=sync,
+        also=also,
+        record_locking=record.locking_value,
+        amplitude_fraction=(fractions[0], fractions[1]),
+        checks=checks,
+    )
+
+
+def run_scenario(scenario: Scenario | str | Path) -> ScenarioRun:
+    """Load (if given a name or path), simulate and measure a scenario."""
+    if not isinstance(scenario, Scenario):
+        scenario = load_scenario(scenario)
+    chain = load_chain(scenario)
+    return measure(scenario, chain, simulate_scenario(scenario, chain))

@@ -1,0 +1,27 @@
+"""The examples run (briefly, without a viewer) and write what they promise."""
+
+from __future__ import annotations
+
+import json
+import runpy
+import sys
+from pathlib import Path
+
+import pytest
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+
+def test_exoskeleton_person(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    argv = ["exoskeleton_person.py", "--mass", "68", "--height", "1.7", "--t-end", "3"]
+    monkeypatch.setattr(sys, "argv", [*argv, "--out", str(tmp_path)])
+    runpy.run_path(str(EXAMPLES / "exoskeleton_person.py"), run_name="__main__")
+    names = sorted(p.name for p in tmp_path.iterdir())
+    assert names == ["comfort.json", "person_in_exoskeleton.html", "person_in_exoskeleton.png"]
+    summary = json.loads((tmp_path / "comfort.json").read_text())
+    assert summary["person"] == {"mass": 68.0, "height": 1.7, "sex": "male"}
+    assert len(summary["comfort"]["pairs"]) == 4
+    assert summary["comfort"]["actuator_energy_j"] > 0
+    assert "exoskeleton actuators injected" in capsys.readouterr().out

@@ -1,0 +1,245 @@
+"""Tests of ``exochain reproduce`` and ``exochain play``: the files, their fields, atomicity."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import re
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import exochain.playback
+import exochain.scenario
+from exochain.cli import main
+from exochain.errors import PlaybackError
+from exochain.reproduce import SUMMARY_KEYS, read_npz
+from exochain.scenario import load_scenario, run_scenario, scenario_dir
+
+ONLY = ("fig2", "fig4")
+JSON_KEYS = {
+    "model",
+    "params",
+    "coords",
+    "relay",
+    "damping",
+    "stiffness",
+    "q0",
+    "v0",
+    "dt",
+    "t_end",
+    "integrator",
+    "sync",
+}
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+def run_main(argv: list[str]) -> tuple[int, str, str]:
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        code = main(argv)
+    return code, out.getvalue(), err.getvalue()
+
+
+@pytest.fixture(scope="module")
+def reproduced(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str, str]:
+    out = tmp_path_factory.mktemp("reproduce")
+    code, stdout, stderr = run_main(["reproduce", "--out", str(out), "--only", ",".join(ONLY)])
+    assert code == 0, stderr
+    return out, stdout, stderr
+
+
+def test_every_file_is_written(reproduced: tuple[Path, str, str]) -> None:
+    out, _, _ = reproduced
+    expected = {f"{n}.{ext}" for n in ONLY for ext in ("png", "json", "npz", "html")}
+    assert {p.name for p in out.iterdir()} == expected | {"summary.json"}
+    for name in ONLY:
+        assert (out / f"{name}.png").read_bytes().startswith(PNG)
+        html = (out / f"{name}.html").read_text()
+        assert html.startswith("<!DOCTYPE html>")
+        assert '<img id="exochain-overlay" alt="overlay" src="data:image/png;base64,' in html
+
+
+def test_json_holds_the_forces_that_ran_and_the_sync_results(
+    reproduced: tuple[Path, str, str],
+) -> None:
+    out, _, _ = reproduced
+    for name in ONLY:
+        data = json.loads((out / f"{name}.json").read_text())
+        scenario = load_scenario(name)
+        assert JSON_KEYS <= set(data)
+        assert data["model"] == "model1"
+        assert data["coords"] == ["x", "phi1", "phi2"]
+        assert data["relay"] == list(scenario.relay)
+        assert data["damping"] == list(scenario.damping)
+        assert data["stiffness"] == list(scenario.stiffness)
+        assert data["q0"] == list(scenario.q0) and data["v0"] == list(scenario.v0)
+        assert (data["dt"], data["t_end"]) == (scenario.dt, scenario.t_end)
+        assert data["integrator"] == "semi-implicit"
+        params = data["params"]
+        for symbol, value in (("E1", data["relay"][1]), ("E2", data["relay"][2])):
+            assert params[symbol] == value
+        assert (params["k0"], params["k1"], params["k2"]) == tuple(data["damping"])
+        assert params["c_x"] == data["stiffness"][0]
+        assert set(params) >= {"m0", "m1", "m2", "l1", "l2"}
+        run = run_scenario(name)
+        assert data["sync"] == json.loads(json.dumps(run.sync.to_dict()))
+        assert data["sync"]["mode"] == data["claim"]["mode"] == "anti-phase"
+        assert data["agrees"] is True and all(data["checks"].values())
+
+
+def test_npz_holds_t_q_v_in_paper_coordinates(reproduced: tuple[Path, str, str]) -> None:
+    out, _, _ = reproduced
+    for name in ONLY:
+        run = run_scenario(name)
+        with np.load(out / f"{name}.npz", allow_pickle=False) as npz:
+            assert set(npz.files) == {"t", "q", "v", "coords", "meta"}
+            np.testing.assert_allclose(npz["t"], run.trajectory.t, rtol=0, atol=0)
+            np.testing.assert_allclose(npz["q"], run.trajectory.q_paper, rtol=0, atol=0)
+            np.testing.assert_allclose(npz["v"], run.trajectory.v_paper, rtol=0, atol=0)
+            assert npz["q"].shape == (npz["t"].size, 3)
+            np.testing.assert_allclose(npz["q"][0], run.scenario.q0, atol=1e-15)
+            assert list(npz["coords"]) == ["x", "phi1", "phi2"]
+            meta = json.loads(str(npz["meta"]))
+            assert meta["model"] == "model1" and meta["load_params"] == dict(run.scenario.params)
+
+
+def test_summary_is_the_table(reproduced: tuple[Path, str, str]) -> None:
+    out, stdout, _ = reproduced
+    rows = json.loads((out / "summary.json").read_text())
+    assert [row["figure"] for row in rows] == list(ONLY)
+    for row in rows:
+        assert set(row) == {*SUMMARY_KEYS, "claim"}
+        data = json.loads((out / f"{row['figure']}.json").read_text())
+        assert row["model"] == data["model"]
+        assert row["claimed_mode"] == data["claim"]["mode"]
+        assert row["measured_mode"] == data["sync"]["mode"]
+        assert row["phase_difference_deg"] == data["sync"]["phase_difference_deg"]
+        assert row["locking_value"] == data["sync"]["locking_value"]
+        assert row["time_to_sync_s"] == data["sync"]["time_to_sync_s"]
+        assert row["agrees"] is True
+    lines = stdout.strip().splitlines()
+    assert lines[0].startswith("| figure | model | paper's claim | measured mode |")
+    assert len(lines) == 2 + len(ONLY)
+    assert re.match(
+        r"\| Fig\. 2 \(`fig2`\) \| model1 \| .* \| anti-phase \| 180\.0 \| 1\.000 \|", lines[2]
+    )
+    assert lines[2].endswith("| yes |")
+
+
+def test_progress_goes_to_stderr(reproduced: tuple[Path, str, str]) -> None:
+    _, stdout, stderr = reproduced
+    assert "reproduce" in stderr and "figure" in stderr
+    assert "2 of 2 figures agree" in stderr
+    assert "reproduce:" not in stdout
+
+
+def test_read_npz_rebuilds_the_chain(reproduced: tuple[Path, str, str]) -> None:
+    out, _, _ = reproduced
+    chain, traj = read_npz(out / "fig4.npz")
+    assert chain.name == "model1" and chain.params["m0"] == "45.21"
+    np.testing.assert_allclose(chain.to_paper(traj.q), traj.q_paper, atol=1e-12)
+    assert traj.joint_names == chain.joint_names
+
+
+def test_play_an_npz_and_a_scenario_file(reproduced: tuple[Path, str, str], tmp_path: Path) -> None:
+    out, _, _ = reproduced
+    page = tmp_path / "fig4.html"
+    code, stdout, _ = run_main(["play", str(out / "fig4.npz"), "--html", str(page), "--fps", "5"])
+    assert code == 0 and f"wrote {page}" in stdout
+    assert 'data-frames="201"' in page.read_text()  # 40 s at 5 fps
+    short = tmp_path / "short.toml"
+    text = (scenario_dir() / "fig4.toml").read_text().replace("t_end = 40.0", "t_end = 12.0")
+    short.write_text(text)
+    code, _, err = run_main(["play", str(short), "--html", str(tmp_path / "s.html"), "--fps", "5"])
+    assert code == 0, err
+    assert 'data-frames="61"' in (tmp_path / "s.html").read_text()
+
+
+def test_play_serve_hands_the_chain_to_meshcat(
+    reproduced: tuple[Path, str, str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    out, _, _ = reproduced
+    calls: list[dict[str, object]] = []
+
+    def fake_serve(chain: object, traj: object, **options: object) -> None:
+        calls.append({"chain": chain, "traj": traj, **options})
+
+    monkeypatch.setattr(exochain.playback, "serve", fake_serve)
+    assert run_main(["play", str(out / "fig2.npz"), "--serve", "--port", "7123"])[0] == 0
+    (call,) = calls
+    assert call["port"] == 7123 and call["fps"] == 30.0 and call["open_browser"] is False
+    assert call["chain"].name == "model1"  # type: ignore[attr-defined]
+    assert call["traj"].q.shape[1] == 3  # type: ignore[attr-defined]
+
+
+def test_play_rejects_a_foreign_npz(tmp_path: Path) -> None:
+    path = tmp_path / "other.npz"
+    np.savez(path, t=np.arange(3.0))
+    code, _, err = run_main(["play", str(path)])
+    assert code == 1
+    assert err == "exochain: error: other.npz: not an exochain reproduction: no 'q'\n"
+
+
+def test_unknown_scenario_lists_the_available_ones(tmp_path: Path) -> None:
+    code, _, err = run_main(["reproduce", "--out", str(tmp_path), "--only", "fig2,fig7"])
+    assert code == 1
+    assert err.startswith("exochain: error: unknown scenario 'fig7'; available: fig2, fig3, ")
+    assert err.count("\n") == 1
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_failure_leaves_no_half_written_files(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    real = exochain.playback.to_html
+
+    def failing(chain: object, traj: object, path: Path, **options: object) -> Path:
+        if Path(path).stem == "fig4":
+            raise PlaybackError("disk full (test)")
+        return real(chain, traj, path, **options)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(exochain.playback, "to_html", failing)
+    code, _, err = run_main(
+        ["reproduce", "--out", str(tmp_path), "--only", "fig2,fig4", "--fps", "5"]
+    )
+    assert code == 1
+    assert err == "exochain: error: fig4: disk full (test)\n"
+    names = sorted(p.name for p in tmp_path.iterdir())
+    assert names == ["fig2.html", "fig2.json", "fig2.npz", "fig2.png"]  # complete; no fig4.*
+    json.loads((tmp_path / "fig2.json").read_text())
+
+
+def test_no_html_and_check(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # A scenario folder with one claim that disagrees: --check exits 1 and names it.
+    folder = tmp_path / "scenarios"
+    folder.mkdir()
+    text = (scenario_dir() / "fig4.toml").read_text()
+    (folder / "fig4.toml").write_text(text.replace('mode = "anti-phase"', 'mode = "in-phase"'))
+    monkeypatch.setattr(exochain.scenario, "scenario_dir", lambda: folder)
+    out = tmp_path / "out"
+    code, stdout, err = run_main(["reproduce", "--out", str(out), "--no-html", "--check"])
+    assert code == 1
+    assert err.endswith("exochain: error: measured mode or checks disagree with the claim: fig4\n")
+    assert stdout.strip().splitlines()[-1].endswith("| anti-phase | -179.5 | 0.973 | - | no |")
+    assert sorted(p.name for p in out.iterdir()) == [
+        "fig4.json",
+        "fig4.npz",
+        "fig4.png",
+        "summary.json",
+    ]
+
+
+@pytest.mark.slow
+def test_the_whole_reproduction_runs_in_under_a_minute(tmp_path: Path) -> None:
+    start = time.perf_counter()
+    code, stdout, err = run_main(["reproduce", "--out", str(tmp_path), "--check"])
+    seconds = time.perf_counter() - start
+    assert code == 0, err
+    assert seconds < 60.0
+    rows = json.loads((tmp_path / "summary.json").read_text())
+    assert len(rows) == 9 and all(row["agrees"] for row in rows)
+    assert len(list(tmp_path.glob("*.html"))) == 9

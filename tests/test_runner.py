@@ -1,0 +1,121 @@
+"""exochain.runner and ``exochain run``: simulate, analyse, write JSON, NPZ and PNG."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from exochain import CoordinatesError, Trajectory, load_model
+from exochain._resources import example_robot_data_share
+from exochain.cli import main
+from exochain.exoskeleton import exo_relay
+from exochain.runner import default_pair, default_state, run, run_limb
+
+SHARE = example_robot_data_share()
+HUMAN = SHARE / "example-robot-data/robots/human_description/robots/human.urdf" if SHARE else None
+LEGS = "left_hip_Z,left_knee_Z,right_hip_Z,right_knee_Z"
+
+
+@pytest.mark.parametrize(
+    ("name", "pair"),
+    [
+        ("model1", ("phi1", "phi2")),
+        ("model2", ("phi1", "phi3")),
+        ("model3", ("phi1", "phi2")),
+        ("exo_paper", ("phi1", "phi3")),  # the human leg and the exoskeleton leg
+        ("exo_strapped", ("phi1", "phi3")),  # the two human legs
+    ],
+)
+def test_the_default_pair_is_the_first_two_legs(name: str, pair: tuple[str, str]) -> None:
+    chain = load_model(name)
+    assert default_pair(chain) == pair
+    p0, v0 = default_state(chain)
+    names = chain.paper.names
+    assert p0[names.index(pair[0])] == 0.3 and p0[names.index(pair[1])] == -0.25
+    np.testing.assert_allclose(v0, np.zeros(chain.nv), atol=0)
+    if name == "model2":  # straight legs: each shank at its thigh's angle
+        assert p0[names.index("phi2")] == 0.3 and p0[names.index("phi4")] == -0.25
+
+
+def test_run_limb_writes_the_summary_trajectory_and_figure(tmp_path: Path) -> None:
+    result = run_limb(
+        HUMAN, LEGS.split(","), out=tmp_path, base="slider", t_end=6.0, mount_options={"c_x": 300.0}
+    )
+    stem = "human_36dof_ISB_model_slider"
+    assert {k: p.name for k, p in result.files.items()} == {
+        "npz": f"{stem}.npz", "png": f"{stem}.png", "json": f"{stem}.json"
+    }  # fmt: skip
+    summary = json.loads((tmp_path / f"{stem}.json").read_text())
+    assert summary["sync"]["pair"] == ["phi_left_hip_Z", "phi_right_hip_Z"]
+    assert summary["sync"]["result"]["mode"] == "anti-phase"
+    np.testing.assert_allclose(summary["model"]["total_mass_kg"], 74.712, atol=1e-12)
+    assert summary["model"]["params"]["c_x"] == "300.0"
+    assert summary["comfort"] is None
+    assert summary["run"]["q0"][1] == 0.3
+    loaded = Trajectory.load(tmp_path / f"{stem}.npz")
+    np.testing.assert_array_equal(loaded.q_paper, result.trajectory.q_paper)
+    assert (tmp_path / f"{stem}.png").read_bytes().startswith(b"\x89PNG")
+
+
+def test_run_reports_comfort_for_an_exoskeleton(tmp_path: Path) -> None:
+    chain = load_model("exo_strapped", k1=3.0, k2=1.0)
+    actuators = [exo_relay(chain, {"hip_a_exo": 2.0, "hip_b_exo": 2.0})]
+    result = run(chain, out=tmp_path, name="exo", actuators=actuators, t_end=6.0, html=True)
+    summary = json.loads((tmp_path / "exo.json").read_text())
+    assert [p["exo"] for p in summary["comfort"]["pairs"]] == [
+        "phi1_exo", "phi2_exo", "phi3_exo", "phi4_exo"
+    ]  # fmt: skip
+    assert summary["comfort"]["actuator_energy_j"] > 0
+    assert result.comfort is not None and result.comfort.pairs[0].strap_torque_rms > 0
+    assert (tmp_path / "exo.html").stat().st_size > 100_000
+
+
+def test_run_needs_paper_coordinates_unless_told_joint(tmp_path: Path) -> None:
+    from exochain.limbs import mount
+
+    chain = mount(HUMAN, ["left_hip_Z", "left_hip_X", "left_knee_Z"])
+    with pytest.raises(CoordinatesError, match="not planar"):
+        run(chain, out=tmp_path, t_end=1.0)
+    result = run(chain, out=tmp_path, coords="joint", q0={"left_hip_Z": 0.3}, t_end=1.0)
+    assert result.pair is None and result.trajectory.q_paper is None
+
+
+def test_cli_run_mounts_a_urdf(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    argv = ["run", "--urdf", str(HUMAN), "--keep", LEGS, "--base", "slider", "--out", str(tmp_path)]
+    assert main([*argv, "--set", "c_x=300", "--t-end", "5", "--name", "h"]) == 0
+    out = capsys.readouterr().out
+    assert "sync phi_left_hip_Z, phi_right_hip_Z: anti-phase" in out
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["h.json", "h.npz", "h.png"]
+
+
+def test_cli_run_a_builtin_exoskeleton(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    argv = ["run", "--model", "exo_paper", "--exo-relay", "hip_exo=1.0", "--out", str(tmp_path)]
+    dampers = ["--set", "k1=2", "--set", "k2=0.5", "--set", "k_exo1=2", "--set", "k_exo2=0.5"]
+    assert main([*argv, "--relay", "phi1=2", *dampers, "--t-end", "4"]) == 0
+    out = capsys.readouterr().out
+    assert "comfort phi1/phi3" in out and "exoskeleton actuators" in out
+    summary = json.loads((tmp_path / "exo_paper.json").read_text())
+    forces = summary["run"]["forces"]  # the exo's joint dampers, the human's, the two relays
+    assert len(forces) == 4 and forces[-1].startswith("Relay({'hip_exo': 1.0")
+
+
+@pytest.mark.parametrize(
+    ("argv", "fragment"),
+    [
+        (["--keep", "left_hip_Z,left_kneeZ"], "keep names joint 'left_kneeZ', which human_36dof"),
+        (["--keep", "left_hip_Z,left_hip_X"], "'left_hip_X' turns about"),
+        (["--keep", LEGS, "--set", "J=1"], "unknown parameter 'J' for base 'slider'"),
+        (["--keep", LEGS, "--relay", "phi9=1"], "relay gains name coordinate 'phi9'"),
+        (["--keep", LEGS, "--q0", "x"], "--q0 'x': accepted: NAME=NUMBER"),
+        ([], "--keep JOINTS is required"),
+    ],
+)
+def test_cli_run_bad_input_is_one_line(
+    argv: list[str], fragment: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    code = main(["run", "--urdf", str(HUMAN), "--out", str(tmp_path), "--t-end", "0.5", *argv])
+    err = capsys.readouterr().err
+    assert code == 1 and err.count("\n") == 1 and fragment in err

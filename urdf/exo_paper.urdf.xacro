@@ -1,0 +1,74 @@
+<?xml version="1.0"?>
+<!-- The paper's human-plus-exoskeleton configuration (section II: "one limb belongs to the
+     person, and the second is the exoskeleton"): one human two-link leg (thigh + shank) and one
+     exoskeleton two-link leg, each with its own hip and knee joints, on the common horizontally
+     sliding, spring-mounted hip of model 2. The legs are not strapped: they interact through the
+     hip only, as the paper's two legs do. Paper coordinates (x, phi1, phi2, phi3, phi4): phi1,
+     phi2 the human thigh's and shank's absolute angles, phi3, phi4 the exoskeleton's; the
+     <exoskeleton> element pairs them (for exochain.comfort) and names the exoskeleton's
+     actuated joints hip_exo, knee_exo. Defaults: a 75 kg, 1.75 m male (de Leva 1996) as
+     distributed segments (exochain.anthropometry.distributed_preset("model2")), and an
+     exoskeleton of 3 kg thigh and 2 kg shank bars (uniform: com 0.5, gyration 0.29). -->
+<robot name="exo_paper" xmlns:xacro="http://www.ros.org/wiki/xacro">
+  <xacro:arg name="m0" default="45.21"/>
+  <xacro:arg name="m1" default="10.62"/>
+  <xacro:arg name="m2" default="4.275"/>
+  <xacro:arg name="l1" default="0.4244"/>
+  <xacro:arg name="l2" default="0.5045"/>
+  <xacro:arg name="com1" default="0.4095"/>
+  <xacro:arg name="com2" default="0.517"/>
+  <xacro:arg name="gyr1" default="0.329"/>
+  <xacro:arg name="gyr2" default="0.3094"/>
+  <xacro:arg name="gyr_long" default="0.1"/>
+  <xacro:arg name="m_exo1" default="3.0"/>
+  <xacro:arg name="m_exo2" default="2.0"/>
+  <xacro:arg name="com_exo1" default="0.5"/>
+  <xacro:arg name="com_exo2" default="0.5"/>
+  <xacro:arg name="gyr_exo1" default="0.29"/>
+  <xacro:arg name="gyr_exo2" default="0.29"/>
+  <xacro:arg name="c_x" default="0.0"/>
+  <xacro:arg name="k0" default="0.0"/>
+  <xacro:arg name="k1" default="0.0"/>
+  <xacro:arg name="k2" default="0.0"/>
+  <xacro:arg name="k_exo1" default="0.0"/>
+  <xacro:arg name="k_exo2" default="0.0"/>
+  <xacro:arg name="link_damping" default="absolute"/>
+  <xacro:arg name="hip_width" default="0.2"/>
+
+  <xacro:include filename="macros/inertia.xacro"/>
+  <xacro:include filename="macros/materials.xacro"/>
+  <xacro:include filename="macros/bases.xacro"/>
+  <xacro:include filename="macros/legs.xacro"/>
+  <xacro:include filename="macros/exoskeleton.xacro"/>
+
+  <xacro:property name="mode" value="$(arg link_damping)"/>
+  <xacro:slider_base mass="$(arg m0)" damping="$(arg k0)" width="$(arg hip_width)"/>
+  <xacro:two_link_leg side="a" parent="hip" y="${$(arg hip_width) / 2}"
+                      m_thigh="$(arg m1)" l_thigh="$(arg l1)" com_thigh="$(arg com1)" gyr_thigh="$(arg gyr1)"
+                      m_shank="$(arg m2)" l_shank="$(arg l2)" com_shank="$(arg com2)" gyr_shank="$(arg gyr2)"
+                      gyr_long="$(arg gyr_long)" k_thigh="$(arg k1)" k_shank="$(arg k2)"
+                      link_damping="${mode}" material="leg_a_blue"/>
+  <xacro:exo_leg suffix="exo" human="a" parent="hip" y="${-$(arg hip_width) / 2}" dy="0" attach="joints"
+                 l_thigh="$(arg l1)" l_shank="$(arg l2)"
+                 m_thigh="$(arg m_exo1)" com_thigh="$(arg com_exo1)" gyr_thigh="$(arg gyr_exo1)"
+                 m_shank="$(arg m_exo2)" com_shank="$(arg com_exo2)" gyr_shank="$(arg gyr_exo2)"
+                 gyr_long="$(arg gyr_long)" k_hip="$(arg k_exo1)" k_knee="$(arg k_exo2)"/>
+
+  <exochain>
+    <coordinate joint="base_x" name="x"/>
+    <coordinate joint="hip_a" name="phi1"/>
+    <coordinate joint="knee_a" name="phi2"/>
+    <coordinate joint="hip_exo" name="phi3"/>
+    <coordinate joint="knee_exo" name="phi4"/>
+    <spring joint="base_x" stiffness="$(arg c_x)"/>
+    <xacro:if value="${mode == 'absolute'}">
+      <absolute_damper joint="hip_a" coefficient="$(arg k1)"/>
+      <absolute_damper joint="knee_a" coefficient="$(arg k2)"/>
+    </xacro:if>
+  </exochain>
+  <!-- Read by exochain.exoskeleton; other URDF parsers ignore it. -->
+  <exoskeleton>
+    <xacro:exo_leg_elements suffix="exo" human="a" attach="joints" c_thigh="0" d_thigh="0"
+                            c_shank="0" d_shank="0"/>
+  </exoskeleton>
+</robot>
