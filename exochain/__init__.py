@@ -11,6 +11,7 @@ from exochain.errors import (
     ModelError,
     ParameterError,
     PlaybackError,
+    ScenarioError,
     SimulationDiverged,
 )
 from exochain.forces import (
@@ -25,7 +26,15 @@ from exochain.forces import (
 from exochain.loading import load_model
 from exochain.matrix_form import MatrixForm, matrix_form
 from exochain.passive import Passive
+from exochain.scenario import (
+    Scenario,
+    ScenarioRun,
+    available_scenarios,
+    load_scenario,
+    run_scenario,
+)
 from exochain.simulate import INTEGRATORS, simulate, simulate_batch
+from exochain.sync import SyncMode, SyncResult, analyze
 from exochain.trajectory import Trajectory
 
 __version__ = "0.1.0"
@@ -45,22 +54,31 @@ __all__ = [
     "Passive",
     "PlaybackError",
     "Relay",
+    "Scenario",
+    "ScenarioError",
+    "ScenarioRun",
     "SimulationDiverged",
     "Spring",
     "Strap",
+    "SyncMode",
+    "SyncResult",
     "Trajectory",
     "UserForce",
     "ViscousDamping",
     "__version__",
+    "analyze",
+    "available_scenarios",
     "bias",
     "closed_form",
     "coriolis_matrix",
     "example_robot_data_robots",
     "gravity",
     "load_model",
+    "load_scenario",
     "mass_matrix",
     "matrix_form",
     "model_forces",
+    "run_scenario",
     "simulate",
     "simulate_batch",
 ]

@@ -26,5 +26,9 @@ class SimulationDiverged(ExochainError):
     """The state became non-finite or left the joint limits during a simulation."""
 
 
+class ScenarioError(ExochainError):
+    """A scenario cannot be found, parsed or run; the message names the file and the key."""
+
+
 class PlaybackError(ExochainError):
     """A trajectory cannot be played back or written for this chain."""

@@ -17,30 +17,58 @@ from exochain.errors import SimulationDiverged
 from exochain.forces import Relay
 from exochain.system import System
 
+# Zero-length segments in a row after which the integrator gives up (relays that chatter).
+_STUCK = 20
+
 
 def _segment_signs(
     system: System, t: float, y: np.ndarray, at_zero: set[tuple[int, int]]
 ) -> list[np.ndarray]:
     """Return the hard relays' signs for the next smooth segment, starting at state ``y``.
 
-    A coordinate at zero velocity (given, or exactly zero) takes the sign of the acceleration
-    the rest of the system gives it: the direction it will move in.
+    A driven coordinate at zero velocity (at an event, or exactly zero) needs a direction that
+    is consistent once every relay pushes: with the pattern ``s`` applied, each resting
+    coordinate must accelerate the way its ``s_i`` says. With coupled legs the free direction
+    (the relays at rest contributing nothing) can be wrong, and the event at the start of the
+    segment would then fire again at once.
     """
     n = system.chain.nv
     q, v = y[None, :n], y[None, n : 2 * n]
+    relays = system.hard_relays
     signs = []
-    for k, relay in enumerate(system.hard_relays):
-        own_v = v if relay.coords == "joint" else system._paper(v)
-        sign = np.sign(own_v)
+    for k, relay in enumerate(relays):
+        sign = np.sign(v if relay.coords == "joint" else system._paper(v))
         for kk, i in at_zero:
             if kk == k:
                 sign[0, i] = 0.0
         signs.append(sign)
-    free = system.aba(q, v, system.generalized_force(t, q, v, relay_signs=signs))
-    for relay, sign in zip(system.hard_relays, signs, strict=True):
-        own_a = free if relay.coords == "joint" else system._paper(free)
-        resting = (sign == 0.0) & (relay.gains != 0.0)
-        sign[resting] = np.sign(own_a[resting])
+    resting = [
+        (k, int(i))
+        for k, (relay, sign) in enumerate(zip(relays, signs, strict=True))
+        for i in np.flatnonzero((sign[0] == 0.0) & (relay.gains[0] != 0.0))
+    ]
+    if not resting:
+        return signs
+
+    def accelerations(pattern: tuple[float, ...]) -> list[float]:
+        for (k, i), s in zip(resting, pattern, strict=True):
+            signs[k][0, i] = s
+        a = system.aba(q, v, system.generalized_force(t, q, v, relay_signs=signs))
+        own = [a if r.coords == "joint" else system._paper(a) for r in relays]
+        return [float(own[k][0, i]) for k, i in resting]
+
+    # The limit of a smoothed relay, and of the fixed-step integrators as dt -> 0: start from
+    # the free directions, apply them, and move each resting coordinate the way it then
+    # accelerates, until the pattern reproduces itself.
+    pattern = tuple(float(np.sign(a)) for a in accelerations((0.0,) * len(resting)))
+    seen = {pattern}
+    while True:
+        following = tuple(float(np.sign(a)) for a in accelerations(pattern))
+        if following == pattern or following in seen:
+            break
+        seen.add(following)
+        pattern = following
+    accelerations(pattern)
     return signs
 
 
@@ -97,6 +125,7 @@ def integrate_reference(
     out[0] = y
     done = 1
     at_zero: set[tuple[int, int]] = set()
+    stuck = 0
     while done < times.size:
         signs = _segment_signs(system, t, y, at_zero)
         t_eval = times[done:]
@@ -123,7 +152,14 @@ def integrate_reference(
         done += count
         if solution.status == 1:  # a relay switched: restart from the event state
             hits = [j for j, te in enumerate(solution.t_events) if te.size]
-            t = float(solution.t_events[hits[0]][0])
+            t_event = float(solution.t_events[hits[0]][0])
+            stuck = stuck + 1 if t_event == t else 0
+            if stuck > _STUCK:
+                raise SimulationDiverged(
+                    f"reference integrator stuck at t={t:.6g} s: the relays switch without "
+                    "moving (chattering); use a smoothed Relay or a fixed-step integrator"
+                )
+            t = t_event
             y = solution.y_events[hits[0]][0].copy()
             at_zero = {keys[j] for j in hits}
         else:

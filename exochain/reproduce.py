@@ -29,9 +29,8 @@ from typing import Any
 
 import numpy as np
 
-from exochain.errors import ExochainError, PlaybackError
+from exochain.errors import ExochainError, PlaybackError, ScenarioError
 from exochain.scenario import (
-    ScenarioError,
     ScenarioRun,
     available_scenarios,
     load_scenario,
@@ -284,6 +283,26 @@ def select(only: Sequence[str] | None) -> tuple[str, ...]:
     return tuple(name for name in available if name in set(only))
 
 
+def _reproduce_one(name: str, folder: Path, *, html: bool, fps: float) -> Row:
+    """Run one scenario; write its figure, JSON, NPZ (and HTML) only once all are computed."""
+    from exochain.figures import phase_png, scenario_png
+
+    run = run_scenario(load_scenario(name))
+    files = {
+        f"{name}.png": scenario_png(run),
+        f"{name}.json": _json(record(run)),
+        f"{name}.npz": npz_bytes(run),
+    }
+    if html:
+        from exochain.playback import to_html
+
+        page = folder / f"{name}.html"
+        to_html(run.chain, run.trajectory, page, fps=fps, overlay=phase_png(run))
+    for filename, data in files.items():
+        write_atomic(folder / filename, data)
+    return Row.from_run(run)
+
+
 def reproduce(
     out: str | Path = DEFAULT_OUT,
     *,
@@ -310,8 +329,6 @@ def reproduce(
     """
     from tqdm import tqdm
 
-    from exochain.figures import phase_png, scenario_png
-
     names = select(only)
     folder = Path(out)
     try:
@@ -319,28 +336,14 @@ def reproduce(
     except OSError as exc:
         raise ExochainError(f"cannot create {str(folder)!r}: {exc.strerror or exc}") from None
     rows: list[Row] = []
-    bar = tqdm(names, desc="reproduce", unit="figure", file=sys.stderr, disable=not progress)
-    for name in bar:
-        bar.set_postfix_str(name)
-        try:
-            run = run_scenario(load_scenario(name))
-        except ExochainError as exc:
-            if str(exc).startswith(name):
-                raise
-            raise ExochainError(f"{name}: {exc}") from None
-        files = {
-            f"{name}.png": scenario_png(run),
-            f"{name}.json": _json(record(run)),
-            f"{name}.npz": npz_bytes(run),
-        }
-        if html:
-            from exochain.playback import to_html
-
-            to_html(
-                run.chain, run.trajectory, folder / f"{name}.html", fps=fps, overlay=phase_png(run)
-            )
-        for filename, data in files.items():
-            write_atomic(folder / filename, data)
-        rows.append(Row.from_run(run))
+    with tqdm(names, desc="reproduce", unit="figure", file=sys.stderr, disable=not progress) as bar:
+        for name in bar:
+            bar.set_postfix_str(name)
+            try:
+                rows.append(_reproduce_one(name, folder, html=html, fps=fps))
+            except ExochainError as exc:
+                if str(exc).startswith(name):
+                    raise
+                raise ExochainError(f"{name}: {exc}") from None
     write_atomic(folder / "summary.json", _json([row.to_dict() for row in rows]))
     return rows

@@ -23,17 +23,17 @@ from __future__ import annotations
 
 import importlib.resources
 import math
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any
 
 import numpy as np
 
 from exochain import anthropometry
+from exochain._toml import TomlReader
 from exochain.chain import Chain
-from exochain.errors import ExochainError
+from exochain.errors import ExochainError, ScenarioError
 from exochain.sync import METHODS, SyncMode, SyncResult, analyze
 from exochain.trajectory import Trajectory
 
@@ -88,10 +88,6 @@ _KEYS = {
 }
 _OPTIONAL = {"overrides", "coords", "record_every", "also", "window", "note"}
 _OPTIONAL |= {k for k in _KEYS["claim"] if k.startswith(("max_", "min_"))}
-
-
-class ScenarioError(ExochainError):
-    """A scenario cannot be found, parsed or run; the message names the file and the key."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -224,76 +220,6 @@ def scenario_path(name_or_path: str | Path) -> Path:
     return path
 
 
-class _Reader:
-    """Typed access to a parsed TOML document; every error names the file and the key."""
-
-    def __init__(self, path: Path, data: dict[str, Any]) -> None:
-        self.file = path.name
-        self.data = data
-        for table in data:
-            if table not in _KEYS:
-                self.fail(f"[{table}]", f"unknown table; accepted: {', '.join(_KEYS)}")
-        for table, keys in _KEYS.items():
-            section = data.get(table)
-            if not isinstance(section, dict):
-                self.fail(f"[{table}]", "missing table")
-            for key in section:
-                if key not in keys:
-                    self.fail(
-                        f"[{table}] {key}", f"unknown key; accepted: {', '.join(sorted(keys))}"
-                    )
-            for key in sorted(keys - _OPTIONAL - set(section)):
-                self.fail(f"[{table}] {key}", "missing key")
-
-    def fail(self, where: str, message: str) -> NoReturn:
-        raise ScenarioError(f"{self.file}: {where}: {message}")
-
-    def get(self, table: str, key: str, default: Any = None) -> Any:
-        return self.data[table].get(key, default)
-
-    def text(self, table: str, key: str, choices: tuple[str, ...] | None = None) -> str:
-        value = self.get(table, key, "")
-        if not isinstance(value, str):
-            self.fail(f"[{table}] {key}", f"expected a string, got {value!r}")
-        if choices is not None and value not in choices:
-            self.fail(f"[{table}] {key}", f"{value!r}; accepted: {', '.join(choices)}")
-        return value
-
-    def number(self, table: str, key: str, *, positive: bool = False) -> float:
-        value = self.get(table, key)
-        ok = isinstance(value, int | float) and not isinstance(value, bool)
-        if not ok or not math.isfinite(value) or (positive and value <= 0):
-            self.fail(
-                f"[{table}] {key}", f"expected a finite number{' > 0' * positive}, got {value!r}"
-            )
-        return float(value)
-
-    def optional_number(self, table: str, key: str) -> float | None:
-        return None if self.get(table, key) is None else self.number(table, key)
-
-    def vector(self, table: str, key: str, coords: tuple[str, ...]) -> tuple[float, ...]:
-        value = self.get(table, key)
-        ok = isinstance(value, list) and len(value) == len(coords)
-        if not ok or not all(isinstance(v, int | float) and not isinstance(v, bool) for v in value):
-            self.fail(
-                f"[{table}] {key}",
-                f"expected {len(coords)} numbers, one per coordinate ({', '.join(coords)}), "
-                f"got {value!r}",
-            )
-        if not all(math.isfinite(v) for v in value):
-            self.fail(f"[{table}] {key}", f"non-finite value in {value!r}")
-        return tuple(float(v) for v in value)
-
-    def names(self, table: str, key: str, value: Any, coords: tuple[str, ...]) -> tuple[str, str]:
-        ok = isinstance(value, list) and len(value) == 2 and all(v in coords for v in value)
-        if not ok or value[0] == value[1]:
-            self.fail(
-                f"[{table}] {key}",
-                f"expected two different coordinates of {', '.join(coords)}, got {value!r}",
-            )
-        return (value[0], value[1])
-
-
 def load_scenario(name_or_path: str | Path) -> Scenario:
     """Load and validate a scenario: a builtin name (``"fig2"``) or a ``.toml`` path.
 
@@ -302,13 +228,7 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
             message names the file and the key).
     """
     path = scenario_path(name_or_path)
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except tomllib.TOMLDecodeError as exc:
-        raise ScenarioError(f"{path.name}: malformed TOML: {exc}") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ScenarioError(f"{path.name}: cannot read: {exc}") from None
-    r = _Reader(path, data)
+    r = TomlReader.read(path, keys=_KEYS, optional=_OPTIONAL, error=ScenarioError)
     model = r.text("model", "name", tuple(COORDS))
     coords = COORDS[model]
     declared = r.get("forces", "coords")
@@ -326,33 +246,8 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
         )
     except ExochainError as exc:
         raise ScenarioError(f"{path.name}: [model]: {exc}") from None
-    params = dict(preset.params)
-    overrides = r.get("model", "overrides", {})
-    if not isinstance(overrides, dict):
-        r.fail("[model] overrides", f"expected a table, got {overrides!r}")
-    for key in overrides:
-        if key not in params:
-            r.fail(f"[model.overrides] {key}", f"unknown parameter; accepted: {', '.join(params)}")
-        params[key] = _override(r, key, overrides)
-    integrator = r.text("run", "integrator", INTEGRATORS)
-    record_every = r.get("run", "record_every", 1)
-    if not (
-        isinstance(record_every, int) and not isinstance(record_every, bool) and record_every > 0
-    ):
-        r.fail("[run] record_every", f"expected an integer >= 1, got {record_every!r}")
+    params = dict(preset.params) | r.numbers("model", "overrides", preset.params)
     t_end = r.number("run", "t_end", positive=True)
-    also_raw = r.get("analysis", "also", [])
-    if not isinstance(also_raw, list):
-        r.fail("[analysis] also", f"expected a list of pairs, got {also_raw!r}")
-    window = r.get("analysis", "window")
-    if window is not None:
-        ok = isinstance(window, list) and len(window) == 2
-        ok = ok and all(isinstance(w, int | float) for w in window)
-        if not ok or not 0 <= window[0] < window[1] <= t_end:
-            r.fail(
-                "[analysis] window",
-                f"expected [start, end] within [0, {t_end:g}] s, got {window!r}",
-            )
     return Scenario(
         name=path.stem,
         path=path,
@@ -371,12 +266,12 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
         v0=r.vector("initial", "v0", coords),
         t_end=t_end,
         dt=r.number("run", "dt", positive=True),
-        integrator=integrator,
-        record_every=record_every,
+        integrator=r.text("run", "integrator", INTEGRATORS),
+        record_every=r.integer("run", "record_every", default=1, minimum=1),
         pair=r.names("analysis", "pair", r.get("analysis", "pair"), coords),
-        also=tuple(r.names("analysis", "also", p, coords) for p in also_raw),
+        also=r.pairs("analysis", "also", coords),
         method=r.text("analysis", "method", METHODS),
-        window=None if window is None else (float(window[0]), float(window[1])),
+        window=r.interval("analysis", "window", 0.0, t_end),
         claim=Claim(
             mode=SyncMode(r.text("claim", "mode", tuple(m.value for m in SyncMode))),
             text=r.text("claim", "text"),
@@ -388,13 +283,6 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
             },
         ),
     )
-
-
-def _override(r: _Reader, key: str, overrides: dict[str, Any]) -> float:
-    value = overrides[key]
-    if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-        r.fail(f"[model.overrides] {key}", f"expected a finite number, got {value!r}")
-    return float(value)
 
 
 @dataclass(frozen=True, kw_only=True, eq=False)

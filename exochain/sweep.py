@@ -24,9 +24,9 @@ from pathlib import Path
 
 import numpy as np
 
-from exochain.errors import ExochainError
+from exochain.errors import ExochainError, ScenarioError
 from exochain.reproduce import write_atomic
-from exochain.scenario import FORCE_KINDS, SYMBOLS, Scenario, ScenarioError, load_chain
+from exochain.scenario import FORCE_KINDS, SYMBOLS, Scenario, load_chain
 from exochain.sync import SyncMode, analyze
 
 MODES = (*(m.value for m in SyncMode), "diverged", "unclassified")

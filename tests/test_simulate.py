@@ -336,3 +336,29 @@ def test_bad_simulation_input(kwargs: dict, fragment: str) -> None:
     args = {"q0": [0.0, 0.1, 0.2], "v0": [0.0, 0.0, 0.0], "t_end": 1.0, "dt": 1e-3} | kwargs
     with pytest.raises(ParameterError, match=fragment):
         simulate(chain, args.pop("q0"), args.pop("v0"), **args)
+
+
+def test_reference_starts_coupled_relays_at_rest_consistently() -> None:
+    # All four legs' relays start at zero velocity; leg B's shank has no free acceleration of
+    # its own (a straight leg), the others' relays decide its direction. The reference once
+    # restarted at t = 0 for ever here; fixed-step runs must converge to it.
+    chain = load_model("model2")
+    forces = [
+        Relay([0, 0.5, 0.2, 0.5, 0.2]),
+        ViscousDamping([30, 1, 0.4, 1, 0.4]),
+        Spring([3000, 0, 0, 0, 0]),
+    ]
+    q0, v0 = [0, 0.2, 0.2, -0.18, -0.18], np.zeros(5)
+    kwargs = {"forces": forces, "t_end": 4.0, "model_forces": False}
+    reference = simulate(chain, q0, v0, dt=0.01, integrator="reference", **kwargs)
+    errors = [
+        np.max(
+            np.abs(
+                simulate(chain, q0, v0, dt=dt, record_every=round(0.01 / dt), **kwargs).q
+                - reference.q
+            )
+        )
+        for dt in (1e-3, 2.5e-4)
+    ]
+    assert errors[0] < 2e-3
+    np.testing.assert_allclose(errors[0] / errors[1], 4.0, rtol=0.3)  # first order
