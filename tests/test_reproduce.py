@@ -207,7 +207,8 @@ def test_a_failure_leaves_no_half_written_files(
         ["reproduce", "--out", str(tmp_path), "--only", "fig2,fig4", "--fps", "5"]
     )
     assert code == 1
-    assert err == "exochain: error: fig4: disk full (test)\n"
+    assert err.endswith("\nexochain: error: fig4: disk full (test)\n")
+    assert err.count("exochain: error") == 1
     names = sorted(p.name for p in tmp_path.iterdir())
     assert names == ["fig2.html", "fig2.json", "fig2.npz", "fig2.png"]  # complete; no fig4.*
     json.loads((tmp_path / "fig2.json").read_text())
@@ -236,7 +237,7 @@ def test_no_html_and_check(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> N
 @pytest.mark.slow
 def test_the_whole_reproduction_runs_in_under_a_minute(tmp_path: Path) -> None:
     start = time.perf_counter()
-    code, stdout, err = run_main(["reproduce", "--out", str(tmp_path), "--check"])
+    code, _, err = run_main(["reproduce", "--out", str(tmp_path), "--check"])
     seconds = time.perf_counter() - start
     assert code == 0, err
     assert seconds < 60.0
