@@ -106,15 +106,17 @@ class Rollout:
         self.steps = steps
         self.nq, self.nv = model.nq, model.nv
 
-    def __call__(self, initial: np.ndarray) -> np.ndarray:
+    def __call__(self, initial: np.ndarray, *, preallocated: bool = False) -> np.ndarray:
+        """Roll out; into new output arrays (as ``rollout`` does by default) or reused ones."""
         state, _ = self.pool.rollout(
             self.models,
             self.datas,
             initial,
             nstep=self.steps,
-            state=self.state,
-            sensordata=self.sensordata,
+            state=self.state if preallocated else None,
+            sensordata=self.sensordata if preallocated else None,
         )
+        self.state = state
         return state
 
     def qpos(self) -> np.ndarray:
@@ -145,6 +147,7 @@ def single(name: str, *, steps: int, repeats: int) -> dict[str, object]:
         "exochain general loop (before)": lambda: exo_general(case, q0, v0, steps),
         "MuJoCo mj_step loop": lambda: mj_loop(model, data, q0, v0, steps),
         "MuJoCo rollout": lambda: rollout(initial),
+        "MuJoCo rollout, output reused": lambda: rollout(initial, preallocated=True),
     }
     times = _timing.interleaved(methods, repeats=repeats)
     fast = exo_single(case, q0, v0, steps)
@@ -191,6 +194,7 @@ def batch(name: str, *, members: int, steps: int, threads: int, repeats: int) ->
         "exochain simulate_batch": lambda: exo_batch(case, q0s, v0s, steps, threads),
         "exochain general loop (before)": lambda: exo_batch_general(case, q0s, v0s, steps, threads),
         "MuJoCo rollout": lambda: rollout(initial),
+        "MuJoCo rollout, output reused": lambda: rollout(initial, preallocated=True),
         "pin.abaInParallel alone": aba_only,
     }
     times = _timing.interleaved(methods, repeats=repeats)

@@ -135,12 +135,15 @@ def paper_way(name: str, *, repeats: int) -> dict[str, object]:
             if error <= exo_error:
                 picked[method] = entry
                 break
+    # The same model? At a tight tolerance the sympy route meets the reference closely.
+    tight = scipy_run("DOP853", 1e-9)
+    consistency = float(np.abs(tight.y[:n].T - reference.q_paper).max())
     methods = {"exochain semi-implicit": exo}
     for method, entry in picked.items():
         methods[f"sympy + scipy {method}"] = lambda method=method, rtol=entry["rtol"]: scipy_run(
             method, rtol
         )
-    times = _timing.interleaved(methods, repeats=repeats, warmup=0)
+    times = _timing.interleaved(methods, repeats=repeats)
     rows = {k: _timing.summary(t, per=1.0, scale=1e3) for k, t in times.items()}
     return {
         "model": name,
@@ -158,6 +161,7 @@ def paper_way(name: str, *, repeats: int) -> dict[str, object]:
         | {f"sympy + scipy {m}": e["error"] for m, e in picked.items()},
         "picked": picked,
         "scans": scans,
+        "sympy + scipy DOP853 at rtol 1e-9, max error vs reference": consistency,
         "derive_and_lambdify_seconds": derive_time,
         "reference_seconds": reference_time,
     }

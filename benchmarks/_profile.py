@@ -2,33 +2,29 @@
 
 Each part is timed alone, many calls on one fixed state, the way the loop calls it; the loop's
 own Python overhead (indexing, recording, the step call) is the rest of the measured step.
+Every figure is the minimum of its repetitions (the least disturbed), so that the parts add up.
 """
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable
 
 import numpy as np
 import pinocchio as pin
 
-from benchmarks import _engines, _models
-from exochain import _fastpath
+from benchmarks import _engines, _models, _timing
+from exochain import _fastpath, _fused
 from exochain.integrators import integrate_positions
 from exochain.simulate import _Guard
 from exochain.system import System, single_aba
 
 
-def _per_call(function: Callable[[], object], calls: int, repeats: int) -> float:
-    """Median seconds per call."""
-    function()
-    runs = []
-    for _ in range(repeats):
-        start = time.perf_counter()
+def _repeated(function: Callable[[], object], calls: int) -> Callable[[], object]:
+    def run() -> None:
         for _ in range(calls):
             function()
-        runs.append((time.perf_counter() - start) / calls)
-    return float(np.median(runs))
+
+    return run
 
 
 def breakdown(name: str, *, steps: int, calls: int, repeats: int) -> dict[str, object]:
@@ -47,28 +43,9 @@ def breakdown(name: str, *, steps: int, calls: int, repeats: int) -> dict[str, o
         v_next = v + dt * a
         integrate_positions(system, q, dt * v_next)
 
-    before = {
-        "forces (System.generalized_force)": _per_call(
-            lambda: system.generalized_force(0.0, q, v), calls, repeats
-        ),
-        "ABA (System.aba: pin.aba on row views)": _per_call(
-            lambda: system.aba(q, v, tau), calls, repeats
-        ),
-        "relay rest rule (System.accelerations less the two above)": 0.0,
-        "integrate (v + dt a, q + dt v)": _per_call(integrate, calls, repeats),
-        "divergence guard (every step)": _per_call(lambda: guard.check(0.0, q, v), calls, repeats),
-    }
-    accelerations = _per_call(lambda: system.accelerations(0.0, q, v), calls, repeats)
-    before["relay rest rule (System.accelerations less the two above)"] = max(
-        accelerations
-        - before["forces (System.generalized_force)"]
-        - before["ABA (System.aba: pin.aba on row views)"],
-        0.0,
-    )
-
-    forces = _fastpath._Forces(system, (n,))
+    forces = _fused.FusedForces(system, (n,))
     source = "def forces(q, v, tau):\n" + "\n".join("    " + line for line in forces.plain)
-    fused = _fastpath._compile(source, forces.names, "forces")
+    fused = _fused.compile_function(source, forces.names, "forces")
     q1, v1, tau1 = q[0].copy(), v[0].copy(), np.empty(n)
     model, data = chain.model, chain.model.createData()
     DT = np.full(n, dt)
@@ -83,22 +60,53 @@ def breakdown(name: str, *, steps: int, calls: int, repeats: int) -> dict[str, o
 
     block = np.tile(q1, (_fastpath.BLOCK, 1))
     limits = _fastpath._Limits(guard, _fastpath.BLOCK)
-    after = {
-        "forces (fused, generated)": _per_call(lambda: fused(q1, v1, tau1), calls, repeats),
-        "ABA (pin.aba)": _per_call(lambda: pin.aba(model, data, q1, v1, tau1), calls, repeats),
-        "integrate (4 ufuncs into the records)": _per_call(integrate_fast, calls, repeats),
-        "divergence guard (one check per block)": _per_call(
-            lambda: limits.inside(block), calls, repeats
-        )
-        / _fastpath.BLOCK,
-    }
-
-    def total(run: Callable[[], object]) -> float:
-        return float(np.median([_timed(run) for _ in range(repeats)])) / steps
-
     q0, v0 = q0s[0], v0s[0]
-    step_before = total(lambda: _engines.exo_general(case, q0, v0, steps))
-    step_after = total(lambda: _engines.exo_single(case, q0, v0, steps))
+    # Each part timed alone on one state, as the loop calls it: (label, function).
+    parts = {
+        "before": [
+            ("forces (System.generalized_force)", lambda: system.generalized_force(0.0, q, v)),
+            ("ABA (System.aba: pin.aba on row views)", lambda: system.aba(q, v, tau)),
+            ("System.accelerations", lambda: system.accelerations(0.0, q, v)),
+            ("integrate (v + dt a, q + dt v)", integrate),
+            ("divergence guard (every step)", lambda: guard.check(0.0, q, v)),
+        ],
+        "after": [
+            ("forces (fused, generated)", lambda: fused(q1, v1, tau1)),
+            ("ABA (pin.aba)", lambda: pin.aba(model, data, q1, v1, tau1)),
+            ("integrate (4 ufuncs into the records)", integrate_fast),
+            ("divergence guard (one check per block)", lambda: limits.inside(block)),
+        ],
+    }
+    methods: dict[str, Callable[[], object]] = {}
+    divisors: dict[str, float] = {}
+    for when, entries in parts.items():
+        for label, function in entries:
+            methods[f"{when}: {label}"] = _repeated(function, calls)
+            blocks = _fastpath.BLOCK if "per block" in label else 1
+            divisors[f"{when}: {label}"] = calls * blocks
+    methods["before: step"] = lambda: _engines.exo_general(case, q0, v0, steps)
+    methods["after: step"] = lambda: _engines.exo_single(case, q0, v0, steps)
+    divisors["before: step"] = divisors["after: step"] = steps
+    # Interleaved, so that every part samples the same moments of the machine; the minimum.
+    times = _timing.interleaved(methods, repeats=repeats)
+    per_step = {k: min(t) / divisors[k] for k, t in times.items()}
+    before = {k.removeprefix("before: "): t for k, t in per_step.items() if k.startswith("before")}
+    after = {k.removeprefix("after: "): t for k, t in per_step.items() if k.startswith("after")}
+    accelerations = before.pop("System.accelerations")
+    before = {
+        "forces (System.generalized_force)": before["forces (System.generalized_force)"],
+        "ABA (System.aba: pin.aba on row views)": before["ABA (System.aba: pin.aba on row views)"],
+        "relay rest rule (System.accelerations less the two above)": max(
+            accelerations
+            - before["forces (System.generalized_force)"]
+            - before["ABA (System.aba: pin.aba on row views)"],
+            0.0,
+        ),
+        "integrate (v + dt a, q + dt v)": before["integrate (v + dt a, q + dt v)"],
+        "divergence guard (every step)": before["divergence guard (every step)"],
+        "step": before["step"],
+    }
+    step_before, step_after = before.pop("step"), after.pop("step")
     before["loop, recording and the rest"] = step_before - sum(before.values())
     after["loop, recording and the rest"] = step_after - sum(after.values())
     us = 1e6
@@ -109,9 +117,3 @@ def breakdown(name: str, *, steps: int, calls: int, repeats: int) -> dict[str, o
         "after": {k: t * us for k, t in after.items()} | {"step": step_after * us},
         "fast path source": _fastpath.FastStepper(system, dt).source,
     }
-
-
-def _timed(run: Callable[[], object]) -> float:
-    start = time.perf_counter()
-    run()
-    return time.perf_counter() - start

@@ -13,17 +13,22 @@ def interleaved(
 ) -> dict[str, list[float]]:
     """Time each method ``repeats`` times, round-robin, so load changes hit all of them alike.
 
+    The order rotates by one every round, so each method follows each other equally often
+    (a run can slow the one after it: caches, memory to fault in, threads still spinning).
+
     Returns:
         Seconds per call, by method.
     """
     for _ in range(warmup):
         for method in methods.values():
             method()
-    times: dict[str, list[float]] = {name: [] for name in methods}
-    for _ in range(repeats):
-        for name, method in methods.items():
+    names = list(methods)
+    times: dict[str, list[float]] = {name: [] for name in names}
+    for round_ in range(repeats):
+        shift = round_ % len(names)
+        for name in names[shift:] + names[:shift]:
             start = time.perf_counter()
-            method()
+            methods[name]()
             times[name].append(time.perf_counter() - start)
     return times
 

@@ -37,7 +37,8 @@ def targets(results: dict[str, list[dict]]) -> list[dict[str, object]]:
     found = []
     for entry in results["batch"]:
         rows = entry["rows"]
-        ratio = rows["MuJoCo rollout"]["median"] / rows["exochain simulate_batch"]["median"]
+        mujoco = min(rows[k]["median"] for k in rows if k.startswith("MuJoCo rollout"))
+        ratio = mujoco / rows["exochain simulate_batch"]["median"]
         found.append(_target("batch", entry["model"], ratio, ratio >= 5.0, "MuJoCo / exochain"))
     for entry in results["single"]:
         rows = entry["rows"]
@@ -86,6 +87,10 @@ def markdown(report: dict) -> str:
             if picked is not None:
                 setting = f"rtol = {picked['rtol']:.0e}, {picked['nfev']} evaluations"
             lines.append(f"| {method} | {entry['model']} | {error:.2e} | {setting} |")
+        tight = entry["sympy + scipy DOP853 at rtol 1e-9, max error vs reference"]
+        lines.append(
+            f"| sympy + scipy DOP853 (same model?) | {entry['model']} | {tight:.2e} | rtol = 1e-9 |"
+        )
     lines += ["", "| agreement | model | value |", "|---|---|---|"]
     for kind in ("single", "batch"):
         for entry in report["results"][kind]:
@@ -124,8 +129,8 @@ def main(argv: list[str] | None = None) -> int:
         "single_repeats": 3 if quick else 9,
         "members": 100 if quick else 1000,
         "batch_steps": 50 if quick else 500,
-        "batch_repeats": 2 if quick else 7,
-        "paper_repeats": 1 if quick else 5,
+        "batch_repeats": 2 if quick else 15,
+        "paper_repeats": 1 if quick else 9,
         "profile_calls": 2000 if quick else 20000,
         "profile_repeats": 3 if quick else 7,
     }

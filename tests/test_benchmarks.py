@@ -1,0 +1,32 @@
+"""The benchmark script runs and its correctness checks hold (timings are not tested)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+
+@pytest.mark.slow
+def test_quick_benchmark_run_writes_its_report(tmp_path: Path, capsys) -> None:
+    pytest.importorskip("mujoco", reason="mujoco is a benchmark dependency")
+    pytest.importorskip("sympy", reason="sympy is a benchmark dependency")
+    from benchmarks import run
+
+    out = tmp_path / "results.json"
+    assert run.main(["--quick", "--wait-quiet", "0", "--out", str(out)]) == 0
+    report = json.loads(out.read_text())
+    assert set(report["versions"]) >= {"exochain", "pinocchio", "mujoco", "numpy", "scipy"}
+    assert report["machine"]["threads"] >= 1
+    for kind in ("single", "batch"):
+        for entry in report["results"][kind]:
+            agreement = entry["agreement"]
+            assert agreement["fast path == general loop (bitwise)"] is True
+            for what, value in agreement.items():
+                if "diff" in what:
+                    assert value < 1e-10, what
+    for entry in report["results"]["paper"]:
+        assert entry["sympy + scipy DOP853 at rtol 1e-9, max error vs reference"] < 1e-7
+    assert len(report["targets"]) == 6
+    assert "| target | model | ratio | met |" in capsys.readouterr().out
