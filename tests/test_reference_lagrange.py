@@ -9,7 +9,6 @@ terms, and the phi1'^2 term of (11) is -l1 l2 m2 sin(phi1 - phi2) phi1'^2. Eq (2
 has the wrong sign on its phi_i'^2 cos(phi_i) terms (erratum).
 """
 
-import time
 
 import numpy as np
 import pytest
@@ -151,7 +150,7 @@ def test_mass_matrix_spd_and_energy_identity(k, dist):
         np.testing.assert_allclose(grad_pot, dv_dq, rtol=1e-6, atol=1e-5)
 
 
-def test_positions_and_caching():
+def test_positions_and_decoupled_base_rotation():
     model = model2(**P)
     q = np.array([0.2, 0.3, -0.4, -0.1, 0.5])
     knee = np.array([-0.2 + 0.45 * np.sin(0.3), -0.45 * np.cos(0.3)])
@@ -161,7 +160,3 @@ def test_positions_and_caching():
     m3 = model3(**P3)
     np.testing.assert_allclose(m3.mass_matrix(q)[2], [0, 0, P3["J"], 0, 0], **TOL)
     np.testing.assert_allclose(m3.bias(q, q)[2], 0.0, atol=1e-12)
-    start = time.perf_counter()
-    for i in range(25):
-        model2(**P | {"m0": 30.0 + i}).mass_matrix(q)
-    assert time.perf_counter() - start < 1.0

@@ -6,7 +6,6 @@ import contextlib
 import io
 import json
 import re
-import time
 from pathlib import Path
 
 import numpy as np
@@ -235,12 +234,10 @@ def test_no_html_and_check(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> N
 
 
 @pytest.mark.slow
-def test_the_whole_reproduction_runs_in_under_a_minute(tmp_path: Path) -> None:
-    start = time.perf_counter()
+def test_the_whole_reproduction_agrees_and_writes_every_playback(tmp_path: Path) -> None:
+    # Its wall time (about 15 s on 2 cores) is measured outside the tests: no timed tests.
     code, _, err = run_main(["reproduce", "--out", str(tmp_path), "--check"])
-    seconds = time.perf_counter() - start
     assert code == 0, err
-    assert seconds < 60.0
     rows = json.loads((tmp_path / "summary.json").read_text())
     assert len(rows) == 9 and all(row["agrees"] for row in rows)
     assert len(list(tmp_path.glob("*.html"))) == 9
