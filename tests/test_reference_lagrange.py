@@ -9,7 +9,6 @@ terms, and the phi1'^2 term of (11) is -l1 l2 m2 sin(phi1 - phi2) phi1'^2. Eq (2
 has the wrong sign on its phi_i'^2 cos(phi_i) terms (erratum).
 """
 
-
 import numpy as np
 import pytest
 
