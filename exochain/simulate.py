@@ -282,6 +282,49 @@ def _meta(chain: Chain, forces: Sequence[Force], **options: object) -> dict[str,
     }
 
 
+def _execute(
+    chain: Chain,
+    system: System,
+    q: np.ndarray,
+    v: np.ndarray,
+    *,
+    guard: _Guard,
+    steps: int,
+    dt: float,
+    integrator: str,
+    record_every: int,
+    rtol: float,
+    atol: float,
+    energy: bool,
+    single: bool,
+    **meta: object,
+) -> Trajectory:
+    """Run a prepared system from (q, v) of shape (B, n) and package the `Trajectory`."""
+    _check_inside(guard, q, v)
+    result = _run(
+        system,
+        q,
+        v,
+        steps=steps,
+        dt=dt,
+        integrator=integrator,
+        record_every=record_every,
+        guard=guard,
+        rtol=rtol,
+        atol=atol,
+    )
+    info = _meta(
+        chain,
+        system.forces,
+        integrator=integrator,
+        dt=dt,
+        t_end=steps * dt,
+        record_every=record_every,
+        **meta,
+    )
+    return _trajectory(chain, system, result, single=single, energy=energy, meta=info)
+
+
 def simulate(
     chain: Chain,
     q0: npt.ArrayLike,
@@ -328,29 +371,21 @@ def simulate(
     )
     q, v = _initial_state(chain, q0, v0, coords, None)
     system = System(chain, forces, batch=1, aba=single_aba(chain), include_model=model_forces)
-    guard = _Guard(chain, dt, "raise")
-    _check_inside(guard, q, v)
-    result = _run(
+    return _execute(
+        chain,
         system,
         q,
         v,
+        guard=_Guard(chain, dt, "raise"),
         steps=steps,
         dt=dt,
         integrator=integrator,
         record_every=record_every,
-        guard=guard,
         rtol=rtol,
         atol=atol,
+        energy=energy,
+        single=True,
     )
-    meta = _meta(
-        chain,
-        system.forces,
-        integrator=integrator,
-        dt=dt,
-        t_end=steps * dt,
-        record_every=record_every,
-    )
-    return _trajectory(chain, system, result, single=True, energy=energy, meta=meta)
 
 
 def simulate_batch(
@@ -412,28 +447,20 @@ def simulate_batch(
         raise ParameterError(f"threads={threads!r}: accepted: an integer >= 1")
     aba = parallel_aba(chain, batch, threads)
     system = System(chain, forces, batch=batch, aba=aba, include_model=model_forces)
-    guard = _Guard(chain, dt, on_divergence)
-    _check_inside(guard, q, v)
-    result = _run(
+    return _execute(
+        chain,
         system,
         q,
         v,
+        guard=_Guard(chain, dt, on_divergence),
         steps=steps,
         dt=dt,
         integrator=integrator,
         record_every=record_every,
-        guard=guard,
         rtol=rtol,
         atol=atol,
-    )
-    meta = _meta(
-        chain,
-        system.forces,
-        integrator=integrator,
-        dt=dt,
-        t_end=steps * dt,
-        record_every=record_every,
+        energy=energy,
+        single=False,
         batch=batch,
         threads=threads,
     )
-    return _trajectory(chain, system, result, single=False, energy=energy, meta=meta)
