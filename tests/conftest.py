@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
+
+import mujoco  # a test dependency: a missing MuJoCo fails the suite instead of skipping it
 import numpy as np
 import pytest
 
@@ -74,3 +77,27 @@ def random_states(
 ) -> list[tuple[np.ndarray, np.ndarray]]:
     """Return ``count`` (q, v) pairs, angles in [-1.5, 1.5] rad, rates in [-3, 3] rad/s."""
     return [(rng.uniform(-1.5, 1.5, n), rng.uniform(-3.0, 3.0, n)) for _ in range(count)]
+
+
+def mujoco_dynamics(
+    urdf: str, joint_names: Sequence[str]
+) -> tuple[mujoco.MjModel, Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]]:
+    """Load ``urdf`` in MuJoCo; return the model and ``(q, v) -> (M, bias)`` in our joint order.
+
+    MuJoCo may order the joints differently (it sorts sibling bodies); the function maps
+    exochain's order onto MuJoCo's.
+    """
+    model = mujoco.MjModel.from_xml_string(urdf)
+    data = mujoco.MjData(model)
+    names = [model.joint(i).name for i in range(model.njnt)]
+    assert sorted(names) == sorted(joint_names)
+    order = [names.index(name) for name in joint_names]
+
+    def evaluate(q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        data.qpos[order], data.qvel[order] = q, v
+        mujoco.mj_forward(model, data)
+        M = np.zeros((model.nv, model.nv))
+        mujoco.mj_fullM(model, data, M)
+        return M[np.ix_(order, order)], data.qfrc_bias[order].copy()
+
+    return model, evaluate

@@ -5,7 +5,7 @@ import pytest
 
 from exochain import load_model
 from exochain.dynamics import bias, coriolis_matrix, gravity, mass_matrix
-from tests.conftest import DISTRIBUTED, random_states
+from tests.conftest import DISTRIBUTED, mujoco_dynamics, random_states
 from tests.reference import lagrange
 
 MODEL1 = {"m0": 41.0, "m1": 11.0, "m2": 8.5, "l1": 0.83, "l2": 0.97}
@@ -46,21 +46,14 @@ def test_paper_coordinates_match_the_sympy_lagrange_derivation(
 def test_distributed_models_match_mujoco_on_the_same_urdf(
     name: str, rng: np.random.Generator
 ) -> None:
-    mujoco = pytest.importorskip(
-        "mujoco", reason="mujoco is a test dependency (pip install -e .[test])"
-    )
     extra = {"carriage_mass": 0.7} if name == "model3" else {}
     chain = load_model(name, **CASES[name][0], **DISTRIBUTED, **extra)
-    model = mujoco.MjModel.from_xml_string(chain.urdf)
-    data = mujoco.MjData(model)
+    model, evaluate = mujoco_dynamics(chain.urdf, chain.joint_names)
     assert tuple(model.joint(i).name for i in range(model.njnt)) == chain.joint_names
     for q, v in random_states(rng, chain.nv, count=20):
-        data.qpos[:], data.qvel[:] = q, v
-        mujoco.mj_forward(model, data)
-        M = np.zeros((model.nv, model.nv))
-        mujoco.mj_fullM(model, data, M)
+        M, h = evaluate(q, v)
         np.testing.assert_allclose(mass_matrix(chain, q), M, rtol=1e-10, atol=1e-12)
-        np.testing.assert_allclose(bias(chain, q, v), data.qfrc_bias, rtol=1e-10, atol=1e-10)
+        np.testing.assert_allclose(bias(chain, q, v), h, rtol=1e-10, atol=1e-10)
 
 
 @pytest.mark.parametrize("coords", ["joint", "paper"])

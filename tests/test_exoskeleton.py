@@ -9,7 +9,7 @@ from exochain import ModelError, ParameterError, Strap, load_model, model_forces
 from exochain.dynamics import bias, gravity, mass_matrix
 from exochain.exoskeleton import exo_relay, is_exoskeleton, load_person, person_params, spec
 from exochain.limbs import reduce_chain
-from tests.conftest import random_states
+from tests.conftest import mujoco_dynamics, random_states
 
 HUMAN = {"m0": 45.0, "m1": 10.0, "m2": 4.3, "l1": 0.42, "l2": 0.5}
 HUMAN |= {"com1": 0.41, "com2": 0.52, "gyr1": 0.33, "gyr2": 0.31}
@@ -59,18 +59,13 @@ def test_exo_models_joints_coordinates_and_pairs() -> None:
 
 @pytest.mark.parametrize("name", ["exo_paper", "exo_strapped"])
 def test_exo_models_match_mujoco(name: str, rng: np.random.Generator) -> None:
-    mujoco = pytest.importorskip("mujoco", reason="mujoco is a test dependency")
     chain = load_model(name, **HUMAN, **EXO)
-    model = mujoco.MjModel.from_xml_string(chain.urdf)
-    data = mujoco.MjData(model)
+    model, evaluate = mujoco_dynamics(chain.urdf, chain.joint_names)
     assert tuple(model.joint(i).name for i in range(model.njnt)) == chain.joint_names
     for q, v in random_states(rng, chain.nv, count=10):
-        data.qpos[:], data.qvel[:] = q, v
-        mujoco.mj_forward(model, data)
-        M = np.zeros((model.nv, model.nv))
-        mujoco.mj_fullM(model, data, M)
+        M, h = evaluate(q, v)
         np.testing.assert_allclose(mass_matrix(chain, q), M, rtol=1e-10, atol=1e-12)
-        np.testing.assert_allclose(bias(chain, q, v), data.qfrc_bias, rtol=1e-10, atol=1e-10)
+        np.testing.assert_allclose(bias(chain, q, v), h, rtol=1e-10, atol=1e-10)
 
 
 def test_the_paper_configuration_is_model2_with_the_second_leg_the_exoskeleton(

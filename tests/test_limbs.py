@@ -15,7 +15,7 @@ from exochain._resources import example_robot_data_share
 from exochain.dynamics import bias, mass_matrix
 from exochain.limbs import locked_urdf, mount, movable_joints, reduce_chain
 from exochain.runner import total_mass
-from tests.conftest import random_states
+from tests.conftest import mujoco_dynamics, random_states
 
 SHARE = example_robot_data_share()
 HUMAN = SHARE / "example-robot-data/robots/human_description/robots/human.urdf" if SHARE else None
@@ -45,22 +45,14 @@ def _mujoco_text(urdf: str) -> str:
 def test_reduced_human_matches_mujoco_on_its_reduced_urdf(
     base: str, posture: dict[str, float], rng: np.random.Generator
 ) -> None:
-    mujoco = pytest.importorskip("mujoco", reason="mujoco is a test dependency")
     chain = mount(HUMAN, LEGS, base=base, posture=posture, **BASES[base])
-    model = mujoco.MjModel.from_xml_string(_mujoco_text(chain.urdf))
-    data = mujoco.MjData(model)
-    names = [model.joint(i).name for i in range(model.njnt)]
-    assert sorted(names) == sorted(chain.joint_names)
-    order = [names.index(n) for n in chain.joint_names]  # MuJoCo index of each of our joints
+    model, evaluate = mujoco_dynamics(_mujoco_text(chain.urdf), chain.joint_names)
     worst = 0.0
     for q, v in random_states(rng, chain.nv, count=20):
-        data.qpos[order], data.qvel[order] = q, v
-        mujoco.mj_forward(model, data)
-        M = np.zeros((model.nv, model.nv))
-        mujoco.mj_fullM(model, data, M)
-        np.testing.assert_allclose(mass_matrix(chain, q), M[np.ix_(order, order)], atol=1e-9)
-        np.testing.assert_allclose(bias(chain, q, v), data.qfrc_bias[order], atol=1e-9)
-        worst = max(worst, float(np.max(np.abs(bias(chain, q, v) - data.qfrc_bias[order]))))
+        M, h = evaluate(q, v)
+        np.testing.assert_allclose(mass_matrix(chain, q), M, atol=1e-9)
+        np.testing.assert_allclose(bias(chain, q, v), h, atol=1e-9)
+        worst = max(worst, float(np.max(np.abs(bias(chain, q, v) - h))))
     assert worst < 1e-11  # measured: about 3e-13 N m
     if base != "fixed":  # MuJoCo fuses the bodies fixed to the world into it, and their mass
         np.testing.assert_allclose(total_mass(chain), float(np.sum(model.body_mass)), atol=1e-12)

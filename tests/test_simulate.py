@@ -145,7 +145,8 @@ def test_relay_driven_damped_pendulum_settles_at_the_energy_balance_amplitude(
 
 
 def test_passive_run_matches_mujoco_step_for_step() -> None:
-    mujoco = pytest.importorskip("mujoco", reason="mujoco is a test dependency")
+    import mujoco
+
     dt, steps = 1e-3, 1000
     chain = load_model(
         "model1", **DISTRIBUTED, c_x=300.0, k0=2.0, k1=0.4, k2=0.3, link_damping="relative"
