@@ -11,7 +11,7 @@ import numpy as np
 import pinocchio as pin
 
 from exochain.chain import Chain
-from exochain.forces import Force, Relay, Spring, model_forces
+from exochain.forces import Force, Relay, Spring, Strap, model_forces
 
 # Acceleration of a batch: (q, v, tau) of shape (B, n) -> (B, n).
 AccelerationFn = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
@@ -90,6 +90,7 @@ class System:
         self.T = chain.paper.T if any(f.coords == "paper" for f in self.forces) else None
         self.relays = [f for f in self.forces if isinstance(f, Relay)]
         self.springs = [f for f in self.forces if isinstance(f, Spring)]
+        self.straps = [f for f in self.forces if isinstance(f, Strap)]
         self.aba = aba
 
     def _paper(self, values: np.ndarray) -> np.ndarray:
@@ -187,7 +188,10 @@ class System:
         return a, tau
 
     def spring_force(self, t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
-        """Return the joint-space force (B, n) of the springs alone (the conservative part)."""
+        """Return the joint-space force (B, n) of the springs alone (the conservative part).
+
+        Springs and the spring part of straps: the part whose energy `spring_energy` counts.
+        """
         tau = np.zeros_like(q)
         for spring in self.springs:
             if spring.coords == "joint":
@@ -195,6 +199,10 @@ class System:
             else:
                 assert self.T is not None
                 tau += spring(t, self._paper(q), self._paper(v)) @ self.T
+        for strap in self.straps:
+            assert self.T is not None
+            p = self._paper(q)
+            tau += strap(t, p, np.zeros_like(p)) @ self.T  # at rest: the spring part alone
         return tau
 
     def damping_matrix(self) -> np.ndarray:
@@ -217,10 +225,12 @@ class System:
         return D
 
     def spring_energy(self, q: np.ndarray) -> np.ndarray:
-        """Return the energy stored in the springs for q of shape (B, n_t, n): (B, n_t), J."""
+        """Return the energy stored in springs and straps for q (B, n_t, n): (B, n_t), J."""
         energy = np.zeros(q.shape[:2])
         for spring in self.springs:
             own = q if spring.coords == "joint" else self._paper(q)
             stiffness, rest = spring.stiffness[:, None, :], spring.rest[:, None, :]
             energy += 0.5 * np.sum(stiffness * (own - rest) ** 2, axis=-1)
+        for strap in self.straps:
+            energy += strap.potential(self._paper(q))
         return energy

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from exochain import ParameterError, Relay, Strap, Trajectory, load_model, model_forces, simulate
+from exochain import ParameterError, Relay, Trajectory, load_model, simulate
 from exochain.comfort import actuator_power, comfort
 from exochain.exoskeleton import exo_relay, spec
 
@@ -97,8 +97,7 @@ def test_actuator_work_balances_the_energy_of_a_run() -> None:
         chain, p0, np.zeros(chain.nv), forces=actuators, t_end=3.0, dt=1e-3, integrator="rk4"
     )
     result = comfort(chain, run, actuators=actuators)
-    (strap,) = [f.bind(chain, 1) for f in model_forces(chain) if isinstance(f, Strap)]
-    energy = run.energy + strap.potential(run.q_paper)
+    energy = run.energy  # straps' stored energy included
     np.testing.assert_allclose(result.actuator_energy_j, energy[-1] - energy[0], rtol=1e-4)
     assert result.actuator_energy_j > 1.0
 

@@ -165,10 +165,15 @@ def test_a_conservative_strapped_chain_keeps_its_energy_with_the_straps_counted(
     chain = load_model("exo_strapped", **HUMAN, **EXO, d_strap1=0.0, d_strap2=0.0, c_x=200.0)
     offsets = {"phi1_exo": 0.05, "phi4_exo": -0.04}
     run = simulate(chain, _start(chain, offsets), np.zeros(9), t_end=2.0, dt=2e-4, integrator="rk4")
+    np.testing.assert_allclose(run.energy, run.energy[0], rtol=0, atol=1e-6)  # straps counted
     (strap,) = [f.bind(chain, 1) for f in model_forces(chain) if isinstance(f, Strap)]
-    total = run.energy + strap.potential(run.q_paper)
-    np.testing.assert_allclose(total, total[0], rtol=0, atol=1e-6)
-    assert np.ptp(run.energy) > 1e-3  # the straps do hold energy
+    assert np.ptp(strap.potential(run.q_paper)) > 1e-3  # the straps do hold energy
+    reference = simulate(
+        chain, _start(chain, offsets), np.zeros(9), t_end=2.0, dt=0.01, integrator="reference"
+    )
+    assert reference.work is not None  # the strap springs do no non-conservative work
+    np.testing.assert_allclose(reference.work, 0.0, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(reference.energy, reference.energy[0], rtol=0, atol=1e-7)
 
 
 def test_exo_relay_drives_the_exoskeleton_joints() -> None:

@@ -17,8 +17,8 @@ class Strap(Force):
     For each pair (human, exoskeleton) with stiffness ``c`` (N m/rad) and damping ``d``
     (N m s/rad), the strap angle is ``s = phi_exo - phi_human`` and the strap torque on the
     exoskeleton segment is ``tau = -c s - d s'``; the human segment gets ``-tau``. Straps hold
-    no energy at ``s = 0``; `potential` gives their stored energy (``Trajectory.potential``
-    counts `Spring` forces only).
+    no energy at ``s = 0``; `potential` gives their stored energy, which
+    ``Trajectory.potential`` includes.
 
     Args:
         pairs: ``(human, exo, stiffness, damping)`` per strap, the names paper coordinates.
