@@ -210,8 +210,7 @@ class FastStepper:
 
     def _raise_first(self, guard: _Guard, q: np.ndarray, v: np.ndarray, start: int) -> None:
         """Raise `SimulationDiverged` for the first bad state of a block, as the loop would."""
-        finite = np.isfinite(q).all(axis=1) & np.isfinite(v).all(axis=1)
-        bad = ~finite | ((q < guard.lower) | (q > guard.upper)).any(axis=1)
+        bad = guard.diverged(q, v)
         if not bad.any():  # the cheap test's false alarm (an overflowing sum)
             return
         k = int(np.flatnonzero(bad)[0])

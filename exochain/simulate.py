@@ -85,10 +85,21 @@ class _Guard:
         self.dt = dt
         self.raise_ = on_divergence == "raise"
 
+    def outside(self, q: np.ndarray) -> np.ndarray:
+        """Return the (B,) mask of rows of q outside the joint limits."""
+        return np.asarray(((q < self.lower) | (q > self.upper)).any(axis=1))
+
+    def diverged(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """Return the (B,) mask of rows that are non-finite or outside the joint limits."""
+        return ~(np.isfinite(q).all(axis=1) & np.isfinite(v).all(axis=1)) | self.outside(q)
+
+    def worst(self, q: np.ndarray) -> int:
+        """Return the coordinate of one state q (n,) farthest outside its limits."""
+        return int(np.argmax(np.maximum(self.lower - q, q - self.upper)))
+
     def check(self, t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray | None:
         """Return the mask of diverged members, or None; raise in ``"raise"`` mode."""
-        bad = ~(np.isfinite(q).all(axis=1) & np.isfinite(v).all(axis=1))
-        bad |= ((q < self.lower) | (q > self.upper)).any(axis=1)
+        bad = self.diverged(q, v)
         if not bad.any():
             return None
         if self.raise_:
@@ -103,7 +114,7 @@ class _Guard:
                 return (
                     f"simulation diverged at t={t:.6g} s: coordinate {name!r} is not finite; {hint}"
                 )
-        i = int(np.argmax(np.maximum(self.lower - q, q - self.upper)))
+        i = self.worst(q)
         return (
             f"simulation diverged at t={t:.6g} s: coordinate {self.names[i]!r} = {q[i]:.6g} left "
             f"its limits [{self.lower[i]:.6g}, {self.upper[i]:.6g}]; {hint}"
@@ -111,10 +122,10 @@ class _Guard:
 
 
 def _check_inside(guard: _Guard, q: np.ndarray, v: np.ndarray) -> None:
-    outside = ((q < guard.lower) | (q > guard.upper)).any(axis=1)
+    outside = guard.outside(q)
     if outside.any():
         b = int(np.flatnonzero(outside)[0])
-        i = int(np.argmax(np.maximum(guard.lower - q[b], q[b] - guard.upper)))
+        i = guard.worst(q[b])
         raise ParameterError(
             f"initial state {b}: coordinate {guard.names[i]!r} = {q[b, i]:.6g} is outside its "
             f"limits [{guard.lower[i]:.6g}, {guard.upper[i]:.6g}]"
