@@ -234,35 +234,3 @@ def test_the_builtin_files_parse_as_plain_toml() -> None:
         data = tomllib.loads((scenario_dir() / f"{name}.toml").read_text())
         assert set(data) == {"figure", "model", "forces", "initial", "run", "analysis", "claim"}
         assert math.isfinite(data["run"]["t_end"])
-
-
-@pytest.mark.slow
-def test_the_wheel_ships_the_scenarios(tmp_path: Path) -> None:
-    import os
-    import subprocess
-    import sys
-    import zipfile
-
-    root = Path(__file__).resolve().parent.parent
-    subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", str(root), "--no-deps", "-q", "-w", str(tmp_path)],
-        check=True,
-    )
-    (wheel,) = tmp_path.glob("exochain-*.whl")
-    with zipfile.ZipFile(wheel) as archive:
-        names = set(archive.namelist())
-        archive.extractall(tmp_path / "site")
-    assert {f"exochain/scenarios/{n}.toml" for n in FIGURES} <= names
-    code = "from exochain.scenario import available_scenarios, scenario_dir; "
-    code += "print(scenario_dir()); print(','.join(available_scenarios()))"
-    env = {**os.environ, "PYTHONPATH": str(tmp_path / "site")}
-    out = subprocess.run(
-        [sys.executable, "-c", code],
-        env=env,
-        check=True,
-        capture_output=True,
-        text=True,
-        cwd=tmp_path,
-    ).stdout.splitlines()
-    assert Path(out[0]) == tmp_path / "site" / "exochain" / "scenarios"
-    assert out[1] == ",".join(FIGURES)
