@@ -9,7 +9,7 @@ import numpy as np
 
 import exochain
 from benchmarks import _models, _timing
-from exochain import _fastpath
+from exochain.simulation._fast import stepper as _fastpath
 
 
 @contextlib.contextmanager

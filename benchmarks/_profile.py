@@ -13,10 +13,11 @@ import numpy as np
 import pinocchio as pin
 
 from benchmarks import _engines, _models, _timing
-from exochain import _fastpath, _fused
-from exochain.integrators import integrate_positions
-from exochain.simulate import _Guard
-from exochain.system import System, single_aba
+from exochain.simulation._fast import fused as _fused
+from exochain.simulation._fast import stepper as _fastpath
+from exochain.simulation.api import _Guard
+from exochain.simulation.integrators.fixed_step import integrate_positions
+from exochain.simulation.system import System, single_aba
 
 
 def _repeated(function: Callable[[], object], calls: int) -> Callable[[], object]:

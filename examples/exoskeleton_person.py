@@ -1,6 +1,6 @@
 """A person of given mass and height walking in an exoskeleton strapped to both legs.
 
-The person's thighs and shanks come from de Leva's segment tables (exochain.anthropometry, as
+The person's thighs and shanks come from de Leva's segment tables (exochain.models.anthropometry, as
 distributed segments); the exoskeleton is a two-link bar leg on each side with its own hip and
 knee joints, strapped to the thigh and the shank by cuffs (exo_strapped). The exoskeleton's hip
 actuators are relays, the paper's control law; the person's legs have viscous resistance. The
@@ -24,9 +24,9 @@ from pathlib import Path
 import numpy as np
 
 import exochain
-from exochain.comfort import comfort
-from exochain.exoskeleton import exo_relay, load_person, spec
-from exochain.playback import to_html
+from exochain.analysis.comfort import comfort
+from exochain.models.exoskeleton import exo_relay, load_person, spec
+from exochain.output.playback import to_html
 
 
 def main(argv: list[str] | None = None) -> Path:

@@ -17,8 +17,8 @@ from __future__ import annotations
 import argparse
 from collections.abc import Sequence
 
-from exochain.scenario import load_scenario
-from exochain.sweep import SweepResult, parse_axis, save, sweep
+from exochain.scenarios.scenario import load_scenario
+from exochain.scenarios.sweep import SweepResult, parse_axis, save, sweep
 
 
 def boundary(result: SweepResult) -> list[tuple[float, float | None, float | None]]:

@@ -1,10 +1,11 @@
 """exochain: dynamics and synchronization of human-plus-exoskeleton kinematic chains."""
 
-from exochain._resources import BUILTIN_MODELS, example_robot_data_robots
+from exochain.analysis.sync import SyncMode, SyncResult, analyze
 from exochain.chain import Chain
 from exochain.coordinates import PaperCoordinates
-from exochain.dynamics import bias, coriolis_matrix, gravity, mass_matrix
-from exochain.equations import ClosedForm, closed_form
+from exochain.dynamics.closed_form import ClosedForm, closed_form
+from exochain.dynamics.matrix_form import MatrixForm, matrix_form
+from exochain.dynamics.terms import bias, coriolis_matrix, gravity, mass_matrix
 from exochain.errors import (
     CoordinatesError,
     ExochainError,
@@ -23,19 +24,18 @@ from exochain.forces import (
     ViscousDamping,
     model_forces,
 )
-from exochain.loading import load_model
-from exochain.matrix_form import MatrixForm, matrix_form
-from exochain.passive import Passive
-from exochain.scenario import (
+from exochain.models._resources import BUILTIN_MODELS, example_robot_data_robots
+from exochain.models.extensions import Passive
+from exochain.models.loading import load_model
+from exochain.scenarios.scenario import (
     Scenario,
     ScenarioRun,
     available_scenarios,
     load_scenario,
     run_scenario,
 )
-from exochain.simulate import INTEGRATORS, simulate, simulate_batch
-from exochain.sync import SyncMode, SyncResult, analyze
-from exochain.trajectory import Trajectory
+from exochain.simulation.api import INTEGRATORS, simulate, simulate_batch
+from exochain.simulation.trajectory import Trajectory
 
 __version__ = "0.1.0"
 

@@ -12,7 +12,7 @@ import pinocchio as pin
 
 from exochain.coordinates import PaperCoordinates, paper_coordinates
 from exochain.errors import CoordinatesError, ParameterError
-from exochain.passive import Passive
+from exochain.models.extensions import Passive
 
 COORDS = ("joint", "paper")
 

@@ -24,8 +24,13 @@ def _parse_params(items: Sequence[str]) -> dict[str, Any]:
 
 
 def _cmd_equations(args: argparse.Namespace) -> int:
-    from exochain.equations import closed_form, describe, format_equations, require_exact
-    from exochain.loading import load_model
+    from exochain.dynamics.closed_form import (
+        closed_form,
+        describe,
+        format_equations,
+        require_exact,
+    )
+    from exochain.models.loading import load_model
 
     chain = load_model(args.model, **_parse_params(args.set))
     form = closed_form(chain, coords=args.coords)
@@ -38,7 +43,7 @@ def _cmd_equations(args: argparse.Namespace) -> int:
 
 
 def _cmd_urdf(args: argparse.Namespace) -> int:
-    from exochain.model_files import regenerate
+    from exochain.models.files import regenerate
 
     changed = regenerate(check=args.check)
     for path in changed:
@@ -65,11 +70,11 @@ def _assignments(option: str, items: Sequence[str]) -> dict[str, float]:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from exochain.exoskeleton import exo_relay
     from exochain.forces import Relay
-    from exochain.limbs import mount, reduce_chain
-    from exochain.loading import load_model
-    from exochain.runner import run
+    from exochain.models.exoskeleton import exo_relay
+    from exochain.models.limbs import mount, reduce_chain
+    from exochain.models.loading import load_model
+    from exochain.scenarios.run import run
 
     keep = [j for text in args.keep for j in text.split(",") if j]
     params = _parse_params(args.set)
@@ -188,7 +193,7 @@ def _names(text: str | None) -> list[str] | None:
 def _cmd_reproduce(args: argparse.Namespace) -> int:
     import time
 
-    from exochain.reproduce import format_table, reproduce
+    from exochain.scenarios.reproduce import format_table, reproduce
 
     start = time.perf_counter()
     rows = reproduce(args.out, only=_names(args.only), html=not args.no_html, fps=args.fps)
@@ -207,8 +212,8 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from exochain.scenario import load_scenario
-    from exochain.sweep import parse_axis, save, sweep
+    from exochain.scenarios.scenario import load_scenario
+    from exochain.scenarios.sweep import parse_axis, save, sweep
 
     scenario = load_scenario(args.scenario)
     x = parse_axis(scenario, args.x)
@@ -233,16 +238,16 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 def _cmd_play(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from exochain import playback
+    from exochain.output import playback
 
     source = str(args.source)
     if source.endswith(".npz"):
-        from exochain.reproduce import read_npz
+        from exochain.scenarios.reproduce import read_npz
 
         chain, traj = read_npz(source)
         name = Path(source).stem
     else:
-        from exochain.scenario import run_scenario
+        from exochain.scenarios.scenario import run_scenario
 
         run = run_scenario(source)
         chain, traj, name = run.chain, run.trajectory, run.scenario.name

@@ -1,4 +1,4 @@
-"""Tests of exochain.anthropometry against de Leva (1996) Table 4 and Winter Table 4.1."""
+"""Tests of exochain.models.anthropometry against de Leva (1996) Table 4 and Winter Table 4.1."""
 
 from __future__ import annotations
 
@@ -10,7 +10,8 @@ from typing import Any
 import numpy as np
 import pytest
 
-from exochain.anthropometry import (
+from exochain.errors import ParameterError
+from exochain.models.anthropometry import (
     MEASURED_LEG_SWING_HZ,
     MODELS,
     Segment,
@@ -24,7 +25,6 @@ from exochain.anthropometry import (
     shank_and_foot,
     whole_leg,
 )
-from exochain.errors import ParameterError
 
 PRESETS = (paper_preset, distributed_preset, equivalent_preset)
 SUBJECTS: tuple[dict[str, Any], ...] = (

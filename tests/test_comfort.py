@@ -1,4 +1,4 @@
-"""exochain.comfort against closed forms on synthetic motions, and the energy balance of a run."""
+"""comfort measures against closed forms on synthetic motions, and the energy balance of a run."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from exochain import ParameterError, Relay, Trajectory, load_model, simulate
-from exochain.comfort import actuator_power, comfort
-from exochain.exoskeleton import exo_relay, spec
+from exochain.analysis.comfort import actuator_power, comfort
+from exochain.models.exoskeleton import exo_relay, spec
 
 F = 0.8  # Hz
 A = 0.3  # rad

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from exochain import load_model
-from exochain.dynamics import bias, coriolis_matrix, gravity, mass_matrix
+from exochain.dynamics.terms import bias, coriolis_matrix, gravity, mass_matrix
 from tests.conftest import DISTRIBUTED, mujoco_dynamics, random_states
 from tests.reference import lagrange
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from exochain import load_model
-from exochain.equations import Basis, closed_form, format_equations
+from exochain.dynamics.closed_form import Basis, closed_form, format_equations
 from tests.conftest import NON_PLANAR_URDF
 from tests.test_dynamics import MODEL1, MODEL2, MODEL3
 

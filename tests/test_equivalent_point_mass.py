@@ -1,6 +1,6 @@
 """The exact equivalent point-mass leg swings as the distributed leg; the paper's rule does not.
 
-`exochain.anthropometry.equivalent_point_mass` keeps a segment's mass times COM distance ``m r``
+`anthropometry.equivalent_point_mass` keeps a segment's mass times COM distance ``m r``
 and its joint inertia ``I``; the rest of the mass goes to the joint, so the total is kept. A
 rigid link's kinetic energy on a moving joint is ``m v_j^2 / 2 + m r (v_j x w) + I w^2 / 2`` and
 its potential ``m g r cos``: exactly these three numbers, so the equivalence holds on a fixed hip
@@ -12,14 +12,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from exochain import load_model, simulate, sync
-from exochain.anthropometry import (
+from exochain import load_model, simulate
+from exochain.analysis import sync
+from exochain.models.anthropometry import (
     distributed_preset,
     equivalent_preset,
     leg_swing_frequencies,
     paper_preset,
 )
-from exochain.limbs import reduce_chain
+from exochain.models.limbs import reduce_chain
 
 BODY = {"mass": 75.0, "height": 1.75, "sex": "male"}
 RUN = {"t_end": 8.0, "dt": 1e-3, "integrator": "rk4"}

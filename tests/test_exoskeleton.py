@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from exochain import ModelError, ParameterError, Strap, load_model, model_forces, simulate
-from exochain.dynamics import bias, gravity, mass_matrix
-from exochain.exoskeleton import exo_relay, is_exoskeleton, load_person, person_params, spec
-from exochain.limbs import reduce_chain
+from exochain.dynamics.terms import bias, gravity, mass_matrix
+from exochain.models.exoskeleton import exo_relay, is_exoskeleton, load_person, person_params, spec
+from exochain.models.limbs import reduce_chain
 from tests.conftest import mujoco_dynamics, random_states
 
 HUMAN = {"m0": 45.0, "m1": 10.0, "m2": 4.3, "l1": 0.42, "l2": 0.5}
@@ -235,7 +235,7 @@ def test_a_bad_exoskeleton_element_is_a_model_error() -> None:
 
 
 def test_the_closed_form_equations_write_the_straps_out() -> None:
-    from exochain.equations import closed_form
+    from exochain.dynamics.closed_form import closed_form
 
     chain = load_model("exo_strapped", c_strap1=250.0, d_strap1=2.0, c_strap2=0.0, d_strap2=0.0)
     form = closed_form(chain, coords="paper")

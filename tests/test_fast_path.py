@@ -14,12 +14,12 @@ from exochain import (
     Trajectory,
     UserForce,
     ViscousDamping,
-    _fastpath,
     load_model,
     simulate,
     simulate_batch,
 )
-from exochain.system import System, parallel_aba, single_aba
+from exochain.simulation._fast import stepper as _fastpath
+from exochain.simulation.system import System, parallel_aba, single_aba
 from tests.conftest import DISTRIBUTED, PENDULUM_URDF
 
 # A cart with a three-link arm: the last paper angle sums three joints (T has dense rows).

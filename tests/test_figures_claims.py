@@ -12,8 +12,13 @@ import dataclasses
 
 import pytest
 
-from exochain.scenario import ScenarioRun, available_scenarios, load_scenario, run_scenario
-from exochain.sync import SyncMode
+from exochain.analysis.sync import SyncMode
+from exochain.scenarios.scenario import (
+    ScenarioRun,
+    available_scenarios,
+    load_scenario,
+    run_scenario,
+)
 
 FAST = ("fig2", "fig4", "fig5ab", "fig6")
 SLOW = ("fig3", "fig5cd", "fig8", "fig9", "fig10")

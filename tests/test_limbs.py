@@ -1,4 +1,4 @@
-"""exochain.limbs: a third-party URDF reduced to some joints and mounted on an exochain base."""
+"""limbs: a third-party URDF reduced to some joints and mounted on an exochain base."""
 
 from __future__ import annotations
 
@@ -11,10 +11,10 @@ import pytest
 
 import exochain
 from exochain import CoordinatesError, ModelError, ParameterError, load_model
-from exochain._resources import example_robot_data_share
-from exochain.dynamics import bias, mass_matrix
-from exochain.limbs import locked_urdf, mount, movable_joints, reduce_chain
-from exochain.runner import total_mass
+from exochain.dynamics.terms import bias, mass_matrix
+from exochain.models._resources import example_robot_data_share
+from exochain.models.limbs import locked_urdf, mount, movable_joints, reduce_chain
+from exochain.scenarios.run import total_mass
 from tests.conftest import mujoco_dynamics, random_states
 
 SHARE = example_robot_data_share()

@@ -7,7 +7,7 @@ import pytest
 
 import exochain
 from exochain import ModelError, ParameterError, load_model
-from exochain._resources import example_robot_data_share, urdf_dir
+from exochain.models._resources import example_robot_data_share, urdf_dir
 from tests.conftest import PENDULUM_URDF
 
 
@@ -92,7 +92,7 @@ def test_example_robot_data_human_loads_with_its_meshes() -> None:
 
 
 def test_rendered_urdfs_are_up_to_date() -> None:
-    from exochain.model_files import render_builtin
+    from exochain.models.files import render_builtin
 
     for name in exochain.BUILTIN_MODELS:
         committed = (urdf_dir() / f"{name}.urdf").read_text(encoding="utf-8")

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 
 from exochain import load_model
-from exochain.dynamics import bias
-from exochain.matrix_form import matrix_form
+from exochain.dynamics.matrix_form import matrix_form
+from exochain.dynamics.terms import bias
 from tests.conftest import random_states
 from tests.test_dynamics import CASES
 

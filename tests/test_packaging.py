@@ -51,7 +51,7 @@ def test_wheel_carries_the_urdf_folder_and_finds_it(wheel: tuple[set[str], Path]
     assert "exochain/urdf/macros/legs.xacro" in names
     out = _run_from(
         site,
-        "import exochain; from exochain._resources import urdf_dir; "
+        "import exochain; from exochain.models._resources import urdf_dir; "
         "exochain.load_model('model2'); print(urdf_dir())",
     )
     assert Path(out[0]) == site / "exochain" / "urdf"
@@ -60,13 +60,13 @@ def test_wheel_carries_the_urdf_folder_and_finds_it(wheel: tuple[set[str], Path]
 @pytest.mark.slow
 def test_wheel_ships_the_scenarios(wheel: tuple[set[str], Path]) -> None:
     names, site = wheel
-    assert {f"exochain/scenarios/{n}.toml" for n in FIGURES} <= names
+    assert {f"exochain/scenarios/data/{n}.toml" for n in FIGURES} <= names
     out = _run_from(
         site,
-        "from exochain.scenario import available_scenarios, scenario_dir; "
+        "from exochain.scenarios.scenario import available_scenarios, scenario_dir; "
         "print(scenario_dir()); print(','.join(available_scenarios()))",
     )
-    assert Path(out[0]) == site / "exochain" / "scenarios"
+    assert Path(out[0]) == site / "exochain" / "scenarios" / "data"
     assert out[1] == ",".join(FIGURES)
 
 

@@ -20,10 +20,11 @@ import pytest
 import umsgpack
 
 import exochain
-from exochain import _resources, playback
 from exochain.errors import ExochainError, PlaybackError
-from exochain.playback import build_animation, serve, to_html
-from exochain.trajectory import Trajectory
+from exochain.models import _resources
+from exochain.output import playback
+from exochain.output.playback import build_animation, serve, to_html
+from exochain.simulation.trajectory import Trajectory
 
 HUMAN = "example-robot-data/robots/human_description/robots/human.urdf"
 

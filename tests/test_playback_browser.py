@@ -13,7 +13,7 @@ import pytest
 from PIL import Image
 
 import exochain
-from exochain.playback import to_html
+from exochain.output.playback import to_html
 from tests.test_playback import human_path, swing
 
 SIZE = (800, 600)

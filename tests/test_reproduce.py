@@ -11,12 +11,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import exochain.playback
-import exochain.scenario
+import exochain.output.playback
+import exochain.scenarios.scenario
 from exochain.cli import main
 from exochain.errors import PlaybackError
-from exochain.reproduce import SUMMARY_KEYS, read_npz
-from exochain.scenario import load_scenario, run_scenario, scenario_dir
+from exochain.scenarios.reproduce import SUMMARY_KEYS, read_npz
+from exochain.scenarios.scenario import load_scenario, run_scenario, scenario_dir
 
 ONLY = ("fig2", "fig4")
 JSON_KEYS = {
@@ -167,7 +167,7 @@ def test_play_serve_hands_the_chain_to_meshcat(
     def fake_serve(chain: object, traj: object, **options: object) -> None:
         calls.append({"chain": chain, "traj": traj, **options})
 
-    monkeypatch.setattr(exochain.playback, "serve", fake_serve)
+    monkeypatch.setattr(exochain.output.playback, "serve", fake_serve)
     assert run_main(["play", str(out / "fig2.npz"), "--serve", "--port", "7123"])[0] == 0
     (call,) = calls
     assert call["port"] == 7123 and call["fps"] == 30.0 and call["open_browser"] is False
@@ -194,14 +194,14 @@ def test_unknown_scenario_lists_the_available_ones(tmp_path: Path) -> None:
 def test_a_failure_leaves_no_half_written_files(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    real = exochain.playback.to_html
+    real = exochain.output.playback.to_html
 
     def failing(chain: object, traj: object, path: Path, **options: object) -> Path:
         if Path(path).stem == "fig4":
             raise PlaybackError("disk full (test)")
         return real(chain, traj, path, **options)  # type: ignore[arg-type]
 
-    monkeypatch.setattr(exochain.playback, "to_html", failing)
+    monkeypatch.setattr(exochain.output.playback, "to_html", failing)
     code, _, err = run_main(
         ["reproduce", "--out", str(tmp_path), "--only", "fig2,fig4", "--fps", "5"]
     )
@@ -219,7 +219,7 @@ def test_no_html_and_check(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> N
     folder.mkdir()
     text = (scenario_dir() / "fig4.toml").read_text()
     (folder / "fig4.toml").write_text(text.replace('mode = "anti-phase"', 'mode = "in-phase"'))
-    monkeypatch.setattr(exochain.scenario, "scenario_dir", lambda: folder)
+    monkeypatch.setattr(exochain.scenarios.scenario, "scenario_dir", lambda: folder)
     out = tmp_path / "out"
     code, stdout, err = run_main(["reproduce", "--out", str(out), "--no-html", "--check"])
     assert code == 1

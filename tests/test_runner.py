@@ -1,4 +1,4 @@
-"""exochain.runner and ``exochain run``: simulate, analyse, write JSON, NPZ and PNG."""
+"""exochain.scenarios.run and ``exochain run``: simulate, analyse, write JSON, NPZ and PNG."""
 
 from __future__ import annotations
 
@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from exochain import CoordinatesError, Trajectory, load_model
-from exochain._resources import example_robot_data_share
 from exochain.cli import main
-from exochain.exoskeleton import exo_relay
-from exochain.runner import default_pair, default_state, run, run_limb
+from exochain.models._resources import example_robot_data_share
+from exochain.models.exoskeleton import exo_relay
+from exochain.scenarios.run import default_pair, default_state, run, run_limb
 
 SHARE = example_robot_data_share()
 HUMAN = SHARE / "example-robot-data/robots/human_description/robots/human.urdf" if SHARE else None
@@ -74,7 +74,7 @@ def test_run_reports_comfort_for_an_exoskeleton(tmp_path: Path) -> None:
 
 
 def test_run_needs_paper_coordinates_unless_told_joint(tmp_path: Path) -> None:
-    from exochain.limbs import mount
+    from exochain.models.limbs import mount
 
     chain = mount(HUMAN, ["left_hip_Z", "left_hip_X", "left_knee_Z"])
     with pytest.raises(CoordinatesError, match="not planar"):

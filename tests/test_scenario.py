@@ -1,4 +1,4 @@
-"""Tests of exochain.scenario: loading, validation, the paper-symbol parameters and a run."""
+"""Scenarios: loading, validation, the paper-symbol parameters and a run."""
 
 from __future__ import annotations
 
@@ -10,10 +10,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from exochain.anthropometry import paper_preset
+from exochain.analysis.sync import SyncMode
 from exochain.chain import Chain
 from exochain.errors import ScenarioError
-from exochain.scenario import (
+from exochain.models.anthropometry import paper_preset
+from exochain.scenarios.scenario import (
     COORDS,
     Scenario,
     available_scenarios,
@@ -25,8 +26,7 @@ from exochain.scenario import (
     scenario_path,
     simulate_scenario,
 )
-from exochain.sync import SyncMode
-from exochain.trajectory import Trajectory
+from exochain.simulation.trajectory import Trajectory
 
 FIGURES = ("fig2", "fig3", "fig4", "fig5ab", "fig5cd", "fig6", "fig8", "fig9", "fig10")
 

@@ -1,4 +1,4 @@
-"""Tests of exochain.sweep: axes, the grid, members against single runs, outputs, the CLI."""
+"""Sweeps: axes, the grid, members against single runs, outputs, the CLI."""
 
 from __future__ import annotations
 
@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from exochain.cli import main
-from exochain.scenario import Scenario, ScenarioError, load_scenario, run_scenario
-from exochain.sweep import MODES, Axis, parse_axis, resolve, save, sweep
+from exochain.scenarios.scenario import Scenario, ScenarioError, load_scenario, run_scenario
+from exochain.scenarios.sweep import MODES, Axis, parse_axis, resolve, save, sweep
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 

@@ -1,4 +1,4 @@
-"""Tests of exochain.sync on synthetic signals with known phases, frequencies and amplitudes."""
+"""Sync measures on synthetic signals with known phases, frequencies and amplitudes."""
 
 from __future__ import annotations
 
@@ -9,8 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from exochain.errors import ParameterError
-from exochain.sync import (
+from exochain.analysis.sync import (
     METHODS,
     SyncMode,
     amplitude,
@@ -23,6 +22,7 @@ from exochain.sync import (
     phase_difference,
     state_phase,
 )
+from exochain.errors import ParameterError
 
 FS = 100.0  # Hz, sampling rate of the synthetic records
 

@@ -1,6 +1,6 @@
 """Generalized forces: relay control, viscous resistance, springs, straps, user callables."""
 
-from exochain.forces.force import Force
+from exochain.forces.base import Force
 from exochain.forces.passive import Spring, ViscousDamping, model_forces
 from exochain.forces.relay import Relay
 from exochain.forces.strap import Strap

@@ -8,7 +8,7 @@ import numpy as np
 import numpy.typing as npt
 
 from exochain.chain import Chain
-from exochain.forces.force import UNBOUND, Force, per_coordinate
+from exochain.forces.base import UNBOUND, Force, per_coordinate
 
 
 class ViscousDamping(Force):
@@ -80,7 +80,7 @@ def model_forces(chain: Chain) -> list[Force]:
     URDF ``<dynamics damping>`` becomes a joint-coordinate damper, the exochain extension's
     absolute dampers a paper-coordinate damper, its springs a joint-coordinate spring (base
     springs: a joint value is the paper coordinate up to sign, so ``c q^2/2`` is the same), the
-    straps of its ``<exoskeleton>`` element a `Strap` (see `exochain.exoskeleton`).
+    straps of its ``<exoskeleton>`` element a `Strap` (see `exochain.models.exoskeleton`).
     Terms that are all zero are left out.
     """
     passive = chain.passive
@@ -91,7 +91,7 @@ def model_forces(chain: Chain) -> list[Force]:
         forces.append(ViscousDamping(passive.absolute_damping, coords="paper"))
     if np.any(passive.stiffness):
         forces.append(Spring(passive.stiffness, coords="joint"))
-    from exochain.exoskeleton import strap_forces  # here: exoskeleton imports the forces
+    from exochain.models.exoskeleton import strap_forces  # here: exoskeleton imports the forces
 
     forces.extend(strap_forces(chain))
     return forces

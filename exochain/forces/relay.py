@@ -9,7 +9,7 @@ import numpy.typing as npt
 
 from exochain.chain import Chain
 from exochain.errors import ParameterError
-from exochain.forces.force import UNBOUND, Force, per_coordinate
+from exochain.forces.base import UNBOUND, Force, per_coordinate
 
 SMOOTHINGS = (None, "tanh", "saturation")
 

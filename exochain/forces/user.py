@@ -8,7 +8,7 @@ import numpy as np
 
 from exochain.chain import Chain
 from exochain.errors import ParameterError
-from exochain.forces.force import Force
+from exochain.forces.base import Force
 
 
 class UserForce(Force):

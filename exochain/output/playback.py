@@ -38,7 +38,7 @@ from pinocchio.visualize import MeshcatVisualizer
 
 from exochain.chain import Chain
 from exochain.errors import PlaybackError
-from exochain.trajectory import Trajectory
+from exochain.simulation.trajectory import Trajectory
 
 _MAX_KEYFRAMES = 2_000_000  # frames x nodes, about 250 MB of HTML
 _FOV = 40.0  # the camera's vertical field of view, degrees

@@ -29,7 +29,7 @@ from collections.abc import Callable
 import numpy as np
 
 from exochain.forces import Force, Relay, Spring, ViscousDamping
-from exochain.system import System
+from exochain.simulation.system import System
 
 try:  # the ufunc behind np.clip (numpy >= 2): one call where its wrapper costs a few
     from numpy._core.umath import clip as _clip  # type: ignore[attr-defined]

@@ -9,10 +9,10 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from exochain import _resources, _xacro
 from exochain.chain import Chain
 from exochain.errors import ModelError, ParameterError
-from exochain.passive import parse_passive
+from exochain.models import _resources, _xacro
+from exochain.models.extensions import parse_passive
 
 # Arguments of the builtin models that must be positive, or non-negative, numbers.
 _POSITIVE = ("m1", "m2", "l1", "l2", "m_exo1", "m_exo2")

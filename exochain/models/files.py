@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from exochain import _resources, _xacro
-from exochain.loading import builtin_path
+from exochain.models import _resources, _xacro
+from exochain.models.loading import builtin_path
 
 
 def render_builtin(name: str, **args: object) -> str:

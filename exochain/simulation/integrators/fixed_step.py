@@ -11,7 +11,7 @@ from collections.abc import Callable
 import numpy as np
 import pinocchio as pin
 
-from exochain.system import System
+from exochain.simulation.system import System
 
 # (system, t, q, v, dt) -> (q_next, v_next, tau_at_q_v)
 Step = Callable[

@@ -16,7 +16,7 @@ import numpy as np
 import numpy.typing as npt
 
 from exochain.chain import Chain, check_coords
-from exochain.dynamics import bias, gravity, mass_matrix
+from exochain.dynamics.terms import bias, gravity, mass_matrix
 
 # Relative size under which a velocity-product coefficient counts as zero: the bias is
 # computed in floating point, so exact zeros come back as round-off.

@@ -4,7 +4,7 @@ A scenario names a builtin model and an anthropometric preset for its masses and
 generalized forces on the paper coordinates (``Q_i = E_i sign(q_i') - k_i q_i' - c_i q_i``, one
 value of each per coordinate), the initial state, the run, the pair of coordinates whose
 synchronization is measured and the paper's claim about it. The builtin scenarios live in
-``exochain/scenarios/*.toml`` (package data); any other ``.toml`` path loads the same way::
+``exochain/scenarios/data/*.toml`` (package data); any other ``.toml`` path loads the same way::
 
     [figure]   label, title
     [model]    name, preset ("paper", "distributed", "equivalent"), mass, height, sex,
@@ -16,12 +16,11 @@ synchronization is measured and the paper's claim about it. The builtin scenario
     [claim]    mode, text, note, optional bounds (see `Claim`)
 
 `run_scenario` simulates with exactly those forces (``model_forces=False``) and classifies the
-pair with `exochain.sync.analyze`.
+pair with `exochain.analysis.sync.analyze`.
 """
 
 from __future__ import annotations
 
-import importlib.resources
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -30,12 +29,12 @@ from typing import Any
 
 import numpy as np
 
-from exochain import anthropometry
-from exochain._toml import TomlReader
+from exochain.analysis.sync import METHODS, SyncMode, SyncResult, analyze
 from exochain.chain import Chain
 from exochain.errors import ExochainError, ScenarioError
-from exochain.sync import METHODS, SyncMode, SyncResult, analyze
-from exochain.trajectory import Trajectory
+from exochain.models import anthropometry
+from exochain.scenarios._toml import TomlReader
+from exochain.simulation.trajectory import Trajectory
 
 # The paper coordinates of each builtin model, and the paper's symbol of each force entry
 # (None: no symbol). The paper reuses E1, E2, k1, k2 for model2's second leg; exochain calls
@@ -141,7 +140,7 @@ class Scenario:
         record_every: Record every k-th step.
         pair: The two coordinates compared (the figures' first and second link).
         also: More pairs analysed and reported (e.g. model2's shanks).
-        method: The phase method of `exochain.sync.analyze`.
+        method: The phase method of `exochain.analysis.sync.analyze`.
         window: The analysis window (s), or None for analyze's default (the last third).
         claim: The paper's claim.
     """
@@ -194,7 +193,7 @@ class Scenario:
 
 def scenario_dir() -> Path:
     """Return the folder of the builtin scenarios (package data)."""
-    return Path(str(importlib.resources.files("exochain"))) / "scenarios"
+    return Path(__file__).resolve().parent / "data"
 
 
 def available_scenarios() -> tuple[str, ...]:
@@ -325,7 +324,7 @@ class ScenarioRun:
 
 def load_chain(scenario: Scenario) -> Chain:
     """Load the scenario's chain: its model with the preset's masses and lengths only."""
-    from exochain.loading import load_model
+    from exochain.models.loading import load_model
 
     params: dict[str, Any] = dict(scenario.params)
     return load_model(scenario.model, **params)
@@ -334,7 +333,7 @@ def load_chain(scenario: Scenario) -> Chain:
 def simulate_scenario(scenario: Scenario, chain: Chain | None = None) -> Trajectory:
     """Simulate the scenario with exactly its paper-coordinate forces."""
     from exochain.forces import Relay, Spring, ViscousDamping
-    from exochain.simulate import simulate
+    from exochain.simulation.api import simulate
 
     chain = chain or load_chain(scenario)
     if chain.paper.names != scenario.coords:

@@ -18,11 +18,11 @@ from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from exochain.scenario import ScenarioRun
-from exochain.sync import hilbert_phase, marker_phase, phase_difference, state_phase
+from exochain.analysis.sync import hilbert_phase, marker_phase, phase_difference, state_phase
+from exochain.scenarios.scenario import ScenarioRun
 
 FIRST, SECOND, OTHER = "#1f4e9c", "#d9622b", "#555555"
-_BAND = 20.0  # deg, exochain.sync's default tolerance
+_BAND = 20.0  # deg, exochain.analysis.sync's default tolerance
 
 
 def png_bytes(figure: Figure, *, dpi: float = 100.0) -> bytes:

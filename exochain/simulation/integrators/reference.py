@@ -15,7 +15,7 @@ from scipy.integrate import solve_ivp
 
 from exochain.errors import SimulationDiverged
 from exochain.forces import Relay
-from exochain.system import System
+from exochain.simulation.system import System
 
 # Zero-length segments in a row after which the integrator gives up (relays that chatter).
 _STUCK = 20

@@ -22,7 +22,7 @@ def urdf_dir() -> Path:
     packaged = Path(str(importlib.resources.files("exochain"))) / "urdf"
     if packaged.is_dir():
         return packaged
-    return Path(__file__).resolve().parent.parent / "urdf"
+    return Path(__file__).resolve().parents[2] / "urdf"
 
 
 @functools.cache

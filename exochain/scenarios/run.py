@@ -1,11 +1,11 @@
 """Simulate any chain, analyse it and write ``NAME.json``, ``NAME.npz`` and ``NAME.png``.
 
 `run` is what ``exochain run`` does: simulate from a given (or default) state, classify the
-synchronization of a pair of coordinates with `exochain.sync.analyze`, add the comfort
-measures (`exochain.comfort`) for a human-plus-exoskeleton chain, and write the summary (JSON),
+synchronization of a pair of coordinates with `exochain.analysis.sync.analyze`, add the comfort
+measures (`comfort`) for a human-plus-exoskeleton chain, and write the summary (JSON),
 the trajectory (`Trajectory.save`), a figure of the pair's angles and rates over time (the
 paper's layout: the first link dotted) and, on request, the HTML playback. `run_limb` mounts a
-third-party limb first (`exochain.limbs.mount`).
+third-party limb first (`exochain.models.limbs.mount`).
 
 Defaults: the pair is the first two legs on the base (revolute joints on the first body that
 carries two, exoskeleton legs left out if the human has two); the legs start straight, the
@@ -24,14 +24,14 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from exochain.analysis.comfort import Comfort, comfort
+from exochain.analysis.sync import SyncResult, analyze
 from exochain.chain import Chain
-from exochain.comfort import Comfort, comfort
 from exochain.errors import ExochainError, ParameterError
-from exochain.exoskeleton import spec
 from exochain.forces import Force
-from exochain.simulate import simulate
-from exochain.sync import SyncResult, analyze
-from exochain.trajectory import Trajectory
+from exochain.models.exoskeleton import spec
+from exochain.simulation.api import simulate
+from exochain.simulation.trajectory import Trajectory
 
 START = (0.3, -0.25)  # rad, the pair's initial angles
 
@@ -158,7 +158,7 @@ def run(
         integrator: As in `exochain.simulate`.
         coords: ``"paper"`` or ``"joint"``: the coordinates of q0, v0, the pair and the figure.
         pair: Two coordinates whose synchronization is measured (default: `default_pair`).
-        method: The phase method of `exochain.sync.analyze`.
+        method: The phase method of `exochain.analysis.sync.analyze`.
         html: Also write ``NAME.html``, the playback with the figure as overlay.
 
     Returns:
@@ -212,7 +212,7 @@ def run(
     files = {"npz": traj.save(folder / f"{stem}.npz")}
     files["png"] = _figure(traj, names, pair, folder / f"{stem}.png", title=stem)
     if html:
-        from exochain.playback import to_html
+        from exochain.output.playback import to_html
 
         files["html"] = to_html(chain, traj, folder / f"{stem}.html", overlay=files["png"])
     files["json"] = folder / f"{stem}.json"
@@ -230,7 +230,7 @@ def run_limb(
     mount_options: Mapping[str, Any] | None = None,
     **options: Any,
 ) -> RunResult:
-    """Mount a third-party limb (`exochain.limbs.mount`) and `run` it: the one call.
+    """Mount a third-party limb (`exochain.models.limbs.mount`) and `run` it: the one call.
 
     Args:
         urdf: The limb's URDF (path or text).
@@ -240,7 +240,7 @@ def run_limb(
         mount_options: Further `mount` keywords (``posture``, ``up``, base parameters ...).
         **options: `run` keywords (``t_end``, ``dt``, ``forces``, ``q0`` ...).
     """
-    from exochain.limbs import mount
+    from exochain.models.limbs import mount
 
     chain = mount(urdf, keep, base=base, **dict(mount_options or {}))
     return run(chain, out=out, **options)
@@ -295,7 +295,7 @@ def _figure(
 ) -> Path:
     """Angles (a) and rates (b) over time: the pair (first dotted), or every coordinate.
 
-    Drawn on a matplotlib ``Figure`` with the Agg canvas, as `exochain.figures` does (no pyplot
+    Drawn on a matplotlib ``Figure`` with the Agg canvas, as `output.figures` does (no pyplot
     state); the scenario figures there need a `ScenarioRun`, which a free run has not.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg

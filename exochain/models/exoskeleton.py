@@ -11,7 +11,7 @@ exochain's ``<exochain>`` reader, ignore it)::
 A ``pair`` names the joints whose child links are a human segment and the exoskeleton segment
 strapped to it. Its strap is a torsional spring-damper on the difference of their absolute
 angles (`exochain.forces.Strap`; stiffness N m/rad, damping N m s/rad, both 0: no strap, the
-pair only matters to `exochain.comfort`); `exochain.forces.model_forces` adds the straps to
+pair only matters to `exochain.analysis.comfort`); `exochain.forces.model_forces` adds the straps to
 every simulation of the chain. An ``actuator`` names a joint the exoskeleton drives.
 
 The builtin models: ``exo_paper`` (the paper's configuration, a human leg and an exoskeleton leg
@@ -23,7 +23,7 @@ axes that are not the same joint could not be a URDF joint: the knee strap close
 human thigh - knee - shank - cuff - exoskeleton shank - knee - thigh - cuff, hence a force.
 
 Energy: ``Trajectory.potential`` leaves the strap springs out (it counts `Spring` forces only);
-`exochain.comfort` reports the strap torques and the work of the actuators.
+`exochain.analysis.comfort` reports the strap torques and the work of the actuators.
 """
 
 from __future__ import annotations
@@ -34,11 +34,11 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from exochain import anthropometry
 from exochain.chain import Chain
 from exochain.errors import ModelError, ParameterError
 from exochain.forces import Force, Relay
 from exochain.forces.strap import Strap
+from exochain.models import anthropometry
 
 MODELS = ("exo_paper", "exo_strapped")
 RULES = ("paper", "distributed", "equivalent")
@@ -156,7 +156,7 @@ def person_params(
         mass: Body mass, kg.
         height: Stature, m.
         sex: ``"male"`` or ``"female"``.
-        rule: ``"paper"``, ``"distributed"`` or ``"equivalent"`` (see `exochain.anthropometry`).
+        rule: ``"paper"``, ``"distributed"`` or ``"equivalent"``.
 
     Returns:
         xacro arguments ``m0 m1 m2 l1 l2 com1 com2 gyr1 gyr2``; the exoskeleton's bars take the
@@ -179,7 +179,7 @@ def load_person(
     **params: object,
 ) -> Chain:
     """Load ``exo_paper`` or ``exo_strapped`` for a subject; ``params`` set the exoskeleton."""
-    from exochain.loading import load_model
+    from exochain.models.loading import load_model
 
     arguments: dict[str, Any] = {
         **person_params(model, mass=mass, height=height, sex=sex, rule=rule),

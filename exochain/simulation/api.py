@@ -10,14 +10,14 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
-from exochain import _fastpath
 from exochain.chain import Chain, check_coords
 from exochain.errors import ParameterError, SimulationDiverged
 from exochain.forces import Force
-from exochain.integrators import STEPS
-from exochain.reference import integrate_reference
-from exochain.system import System, parallel_aba, single_aba
-from exochain.trajectory import Trajectory
+from exochain.simulation._fast import stepper as _fastpath
+from exochain.simulation.integrators.fixed_step import STEPS
+from exochain.simulation.integrators.reference import integrate_reference
+from exochain.simulation.system import System, parallel_aba, single_aba
+from exochain.simulation.trajectory import Trajectory
 
 INTEGRATORS = (*STEPS, "reference")
 DIVERGENCE = ("raise", "nan")

@@ -2,7 +2,7 @@
 
 For every scenario NAME, `reproduce` writes into the output folder
 
-- ``NAME.png``: the paper-like figure (`exochain.figures.scenario_figure`);
+- ``NAME.png``: the paper-like figure (`exochain.output.figures.scenario_figure`);
 - ``NAME.json``: the model, its parameters by the paper's symbols, the coordinates, the force
   vectors ``relay``, ``damping``, ``stiffness`` (one value per paper coordinate: exactly what
   ran), ``q0``, ``v0``, the run options and the synchronization results and claim checks;
@@ -30,13 +30,13 @@ from typing import Any
 import numpy as np
 
 from exochain.errors import ExochainError, PlaybackError, ScenarioError
-from exochain.scenario import (
+from exochain.scenarios.scenario import (
     ScenarioRun,
     available_scenarios,
     load_scenario,
     run_scenario,
 )
-from exochain.trajectory import Trajectory
+from exochain.simulation.trajectory import Trajectory
 
 DEFAULT_OUT = "exochain-output"
 SUMMARY_KEYS = (
@@ -219,7 +219,7 @@ def read_npz(path: str | Path) -> tuple[Any, Trajectory]:
     Raises:
         PlaybackError: The file is missing, not an exochain reproduction, or inconsistent.
     """
-    from exochain.loading import load_model
+    from exochain.models.loading import load_model
 
     path = Path(path)
     try:
@@ -285,7 +285,7 @@ def select(only: Sequence[str] | None) -> tuple[str, ...]:
 
 def _reproduce_one(name: str, folder: Path, *, html: bool, fps: float) -> Row:
     """Run one scenario; write its figure, JSON, NPZ (and HTML) only once all are computed."""
-    from exochain.figures import phase_png, scenario_png
+    from exochain.output.figures import phase_png, scenario_png
 
     run = run_scenario(load_scenario(name))
     files = {
@@ -294,7 +294,7 @@ def _reproduce_one(name: str, folder: Path, *, html: bool, fps: float) -> Row:
         f"{name}.npz": npz_bytes(run),
     }
     if html:
-        from exochain.playback import to_html
+        from exochain.output.playback import to_html
 
         page = folder / f"{name}.html"
         to_html(run.chain, run.trajectory, page, fps=fps, overlay=phase_png(run))

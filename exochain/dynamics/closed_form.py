@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from exochain.chain import Chain, check_coords
+from exochain.dynamics.matrix_form import matrix_form
 from exochain.errors import ExochainError
-from exochain.matrix_form import matrix_form
 
 # Relative size under which an identified coefficient is round-off, not a term.
 _ZERO = 1e-9
@@ -181,7 +181,7 @@ def _passive_matrices(chain: Chain, coords: str) -> tuple[np.ndarray, np.ndarray
     T = chain.paper.T
     # The absolute dampers act on p' = T q': in joint space their matrix is T^T D T.
     D = D_joint + T.T @ np.diag(passive.absolute_damping) @ T
-    from exochain.exoskeleton import spec  # straps: on s = p_exo - p_human = (T^T d) . q
+    from exochain.models.exoskeleton import spec  # straps: on s = p_exo - p_human = (T^T d) . q
 
     names = chain.paper.names
     for pair in spec(chain).pairs:

@@ -3,11 +3,11 @@
 An axis is ``NAME=START:STOP:NUM`` (``:log`` for geometric spacing) or ``NAME=V1,V2,...``.
 NAME is a paper coordinate (its initial value, e.g. ``phi1``; ``v0.phi2`` for a rate), a
 paper symbol of a force entry (``c_x``, ``k0``, ``E1``, ``k_y`` ... see
-`exochain.scenario.SYMBOLS`), or ``relay.NAME``, ``damping.NAME``, ``stiffness.NAME``; join
+`scenario.SYMBOLS`), or ``relay.NAME``, ``damping.NAME``, ``stiffness.NAME``; join
 names with ``+`` to set several to the same value (``E1+E2``). Masses cannot vary in a batch.
 
 The grid runs as batches of `exochain.simulate_batch` (members that diverge are recorded as
-``diverged``), each member is classified by `exochain.sync.analyze` over the scenario's window
+``diverged``), each member is classified by `exochain.analyze` over the scenario's window
 (``unclassified`` when it has fewer than two cycles), and `save` writes a heatmap PNG and the
 grid as ``.npz`` and ``.csv``.
 """
@@ -24,10 +24,10 @@ from pathlib import Path
 
 import numpy as np
 
+from exochain.analysis.sync import SyncMode, analyze
 from exochain.errors import ExochainError, ScenarioError
-from exochain.reproduce import write_atomic
-from exochain.scenario import FORCE_KINDS, SYMBOLS, Scenario, load_chain
-from exochain.sync import SyncMode, analyze
+from exochain.scenarios.reproduce import write_atomic
+from exochain.scenarios.scenario import FORCE_KINDS, SYMBOLS, Scenario, load_chain
 
 MODES = (*(m.value for m in SyncMode), "diverged", "unclassified")
 COLORS = ("#2b6cb0", "#e07b39", "#6aa84f", "#bbbbbb", "#f1e6b8", "#222222", "#ffffff")
@@ -172,7 +172,7 @@ def sweep(
     from tqdm import tqdm
 
     from exochain.forces import Relay, Spring, ViscousDamping
-    from exochain.simulate import simulate_batch
+    from exochain.simulation.api import simulate_batch
 
     t_end = scenario.t_end if t_end is None else float(t_end)
     window = scenario.window if scenario.window and scenario.window[1] <= t_end else None
@@ -284,7 +284,7 @@ def heatmap_png(result: SweepResult) -> bytes:
     from matplotlib.figure import Figure
     from matplotlib.patches import Patch
 
-    from exochain.figures import png_bytes
+    from exochain.output.figures import png_bytes
 
     codes = np.vectorize(MODES.index)(result.modes)
     figure = Figure(figsize=(7.2, 5.6 if result.y else 2.6), layout="constrained")

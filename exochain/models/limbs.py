@@ -31,11 +31,11 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from exochain import _resources, _xacro
 from exochain.chain import Chain
 from exochain.errors import ModelError, ParameterError
-from exochain.loading import _check_builtin, _urdf_text, build_chain
-from exochain.passive import parse_passive
+from exochain.models import _resources, _xacro
+from exochain.models.extensions import parse_passive
+from exochain.models.loading import _check_builtin, _urdf_text, build_chain
 
 BASES = ("slider", "planar", "fixed")
 BASE_JOINTS = {"slider": ("base_x",), "planar": ("base_x", "base_y", "base_phi"), "fixed": ()}

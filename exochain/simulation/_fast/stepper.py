@@ -1,6 +1,6 @@
 """The fast path of the semi-implicit Euler loop: fused forces, preallocated arrays, lean checks.
 
-For a `System` whose forces `exochain._fused` can write as straight-line code (`Relay`,
+For a `System` whose forces `fused` can write as straight-line code (`Relay`,
 `ViscousDamping`, `Spring`), `FastStepper` generates the whole step as one Python function
 around that code and runs the loop:
 
@@ -14,7 +14,7 @@ around that code and runs the loop:
   general loop does, and stages its records time-major (`_Stage`).
 
 The results are those of the general loop (``tests/test_fast_path.py``; a zero may carry the
-other sign, see `exochain._fused`). Anything else (`UserForce`, subclasses, other forces,
+other sign, see `fused`). Anything else (`UserForce`, subclasses, other forces,
 ``nq != nv``, another integrator or ABA) takes the general loop.
 """
 
@@ -25,12 +25,12 @@ from typing import TYPE_CHECKING
 import numpy as np
 import pinocchio as pin
 
-from exochain._fused import FUSED, FusedForces, compile_function, indent
 from exochain.errors import SimulationDiverged
-from exochain.system import ParallelAba, SingleAba, System
+from exochain.simulation._fast.fused import FUSED, FusedForces, compile_function, indent
+from exochain.simulation.system import ParallelAba, SingleAba, System
 
 if TYPE_CHECKING:
-    from exochain.simulate import _Guard
+    from exochain.simulation.api import _Guard
 
 BLOCK = 256  # steps of a single run between two divergence checks
 ENABLED = True  # False sends every run through the general loop (the benchmarks time both)
@@ -161,7 +161,7 @@ class FastStepper:
 
         Returns:
             The final q, v (B, n) and each member's first diverged record index (``records``
-            for none), as the general loop of `exochain.simulate` computes them.
+            for none), as the general loop of `exochain.simulation.api` computes them.
         """
         run = self._run_single if self.single else self._run_batch
         return run(q, v, steps=steps, every=record_every, guard=guard, out=out)

@@ -2,9 +2,9 @@
 
 The paper: "the movement of the exoskeleton must minimally keep up with the endoskeleton,
 otherwise the person in the exoskeleton will be uncomfortable". For each human segment and the
-exoskeleton segment beside it (the chain's `exochain.exoskeleton.SegmentPair`):
+exoskeleton segment beside it (the chain's `exochain.models.exoskeleton.SegmentPair`):
 
-- the phase lag, ``phase(human) - phase(exo)`` by `exochain.sync.analyze` (positive: the
+- the phase lag, ``phase(human) - phase(exo)`` by `exochain.analysis.sync.analyze` (positive: the
   exoskeleton lags), in degrees and in seconds (``lag / (360 f)``), with the sync mode;
 - the angle mismatch ``phi_exo - phi_human``: its RMS (over time) and largest magnitude, rad;
 - the strap torque ``-c s - d s'`` on the exoskeleton segment: its RMS and peak magnitude, N m
@@ -13,7 +13,7 @@ exoskeleton segment beside it (the chain's `exochain.exoskeleton.SegmentPair`):
 and for the exoskeleton's actuators (any forces: relays, user torque laws), the energy they
 inject, ``int Q . q' dt`` in each force's own coordinates, J: the net work over the whole record,
 and the mean power over the window, W. The RMS, peaks, phases and power are taken over the
-analysis window (default: `exochain.sync.analyze`'s, the last third of the record or the slower
+analysis window (default: `exochain.analyze`'s, the last third of the record or the slower
 link's last period if longer): the steady motion, not the start-up.
 """
 
@@ -27,12 +27,12 @@ from typing import Any
 import numpy as np
 from scipy.integrate import trapezoid
 
-from exochain import sync
+from exochain.analysis import sync
 from exochain.chain import Chain
 from exochain.errors import ExochainError, ParameterError
-from exochain.exoskeleton import spec
 from exochain.forces import Force
-from exochain.trajectory import Trajectory
+from exochain.models.exoskeleton import spec
+from exochain.simulation.trajectory import Trajectory
 
 
 @dataclass(frozen=True)
@@ -45,7 +45,7 @@ class PairComfort:
         phase_lag_deg: Circular mean of ``phase(human) - phase(exo)``, deg (positive: the
             exoskeleton lags); NaN if either segment does not oscillate in the window.
         time_lag_s: The phase lag as a time, ``lag / (360 f_human)``, s; NaN as above.
-        sync_mode: `exochain.sync.SyncMode` value of the pair, or the reason it has none.
+        sync_mode: `exochain.analysis.sync.SyncMode` value of the pair, or the reason it has none.
         mismatch_rms: RMS of ``phi_exo - phi_human`` over the window, rad.
         mismatch_max: Largest ``|phi_exo - phi_human|`` over the window, rad.
         strap_torque_rms: RMS strap torque over the window, N m (None: no strap).
@@ -105,11 +105,11 @@ def comfort(
     """Compute the comfort measures of a single-run trajectory of a human-plus-exoskeleton chain.
 
     Args:
-        chain: The chain, with an ``<exoskeleton>`` element (`exochain.exoskeleton`).
+        chain: The chain, with an ``<exoskeleton>`` element (`exochain.models.exoskeleton`).
         traj: A single run of ``chain`` (with paper coordinates).
         actuators: The exoskeleton's actuator forces, as passed to `exochain.simulate`.
-        window: (start, end) analysis window, s (default: `exochain.sync.analyze`'s).
-        method: The phase method of `exochain.sync.analyze`.
+        window: (start, end) analysis window, s (default: `exochain.analysis.sync.analyze`'s).
+        method: The phase method of `exochain.analysis.sync.analyze`.
 
     Raises:
         ParameterError: A batch trajectory, one of another chain, or a bad window.
