@@ -2,25 +2,11 @@
 
 from __future__ import annotations
 
-import contextlib
-from collections.abc import Iterator
-
 import numpy as np
 
 import exochain
 from benchmarks import _models, _timing
-from exochain.simulation._fast import stepper as _fastpath
-
-
-@contextlib.contextmanager
-def general_loop() -> Iterator[None]:
-    """Send runs through exochain's general loop (the code before the fast path)."""
-    saved = _fastpath.ENABLED
-    _fastpath.ENABLED = False
-    try:
-        yield
-    finally:
-        _fastpath.ENABLED = saved
+from exochain.simulation.integrators import SemiImplicitEuler
 
 
 def exo_single(case: _models.Case, q0: np.ndarray, v0: np.ndarray, steps: int, **options):
@@ -37,11 +23,12 @@ def exo_single(case: _models.Case, q0: np.ndarray, v0: np.ndarray, steps: int, *
 
 
 def exo_general(case: _models.Case, q0: np.ndarray, v0: np.ndarray, steps: int, **options):
-    with general_loop():
-        return exo_single(case, q0, v0, steps, **options)
+    return exo_single(case, q0, v0, steps, integrator=SemiImplicitEuler(fused=False), **options)
 
 
-def exo_batch(case: _models.Case, q0s: np.ndarray, v0s: np.ndarray, steps: int, threads: int):
+def exo_batch(
+    case: _models.Case, q0s: np.ndarray, v0s: np.ndarray, steps: int, threads: int, **options
+):
     return exochain.simulate_batch(
         case.chain,
         q0s,
@@ -51,12 +38,12 @@ def exo_batch(case: _models.Case, q0s: np.ndarray, v0s: np.ndarray, steps: int, 
         dt=_models.DT,
         coords="joint",
         threads=threads,
+        **options,
     )
 
 
 def exo_batch_general(case, q0s, v0s, steps: int, threads: int):
-    with general_loop():
-        return exo_batch(case, q0s, v0s, steps, threads)
+    return exo_batch(case, q0s, v0s, steps, threads, integrator=SemiImplicitEuler(fused=False))
 
 
 def mj_loop(model, data, q0: np.ndarray, v0: np.ndarray, steps: int):

@@ -15,8 +15,8 @@ import pinocchio as pin
 from benchmarks import _engines, _models, _timing
 from exochain.simulation._fast import fused as _fused
 from exochain.simulation._fast import stepper as _fastpath
-from exochain.simulation.api import _Guard
-from exochain.simulation.integrators.fixed_step import integrate_positions
+from exochain.simulation.guard import Guard
+from exochain.simulation.integrators.base import integrate_positions
 from exochain.simulation.system import System, single_aba
 
 
@@ -36,7 +36,7 @@ def breakdown(name: str, *, steps: int, calls: int, repeats: int) -> dict[str, o
     q, v = q0s, v0s + 0.1  # (1, n), moving
     dt = _models.DT
     system = System(chain, case.forces, batch=1, aba=single_aba(chain))
-    guard = _Guard(chain, dt, "raise")
+    guard = Guard(chain, dt, "raise")
     tau = system.generalized_force(0.0, q, v)
     a = system.aba(q, v, tau)
 
@@ -60,7 +60,7 @@ def breakdown(name: str, *, steps: int, calls: int, repeats: int) -> dict[str, o
         np.add(q1, qn, out=qn)
 
     block = np.tile(q1, (_fastpath.BLOCK, 1))
-    limits = _fastpath._Limits(guard, _fastpath.BLOCK)
+    limits = _fastpath.Limits(guard, _fastpath.BLOCK)
     q0, v0 = q0s[0], v0s[0]
     # Each part timed alone on one state, as the loop calls it: (label, function).
     parts = {

@@ -25,7 +25,8 @@ import numpy as np
 
 import exochain
 from exochain.analysis.comfort import comfort
-from exochain.models.exoskeleton import exo_relay, load_person, spec
+from exochain.forces import exo_relay
+from exochain.models.people import load_person
 from exochain.output.playback import to_html
 
 
@@ -94,7 +95,7 @@ def plot(chain: exochain.Chain, traj: exochain.Trajectory, path: Path) -> Path:
     for human, exo in (("phi1", "phi1_exo"), ("phi3", "phi3_exo")):
         axes[0].plot(traj.t, q[:, names.index(human)], ":", label=f"{human} (human thigh)")
         axes[0].plot(traj.t, q[:, names.index(exo)], "-", linewidth=0.8, label=exo)
-    for pair in spec(chain).pairs:
+    for pair in chain.exoskeleton.pairs:
         h, e = names.index(pair.human), names.index(pair.exo)
         mismatch, rate = q[:, e] - q[:, h], v[:, e] - v[:, h]
         axes[1].plot(traj.t, mismatch, linewidth=0.8, label=f"{pair.exo} - {pair.human}")

@@ -6,6 +6,7 @@ from exochain.coordinates import PaperCoordinates
 from exochain.dynamics.closed_form import ClosedForm, closed_form
 from exochain.dynamics.matrix_form import MatrixForm, matrix_form
 from exochain.dynamics.terms import bias, coriolis_matrix, gravity, mass_matrix
+from exochain.elements import ExoskeletonSpec, Passive, SegmentPair
 from exochain.errors import (
     CoordinatesError,
     ExochainError,
@@ -25,7 +26,6 @@ from exochain.forces import (
     model_forces,
 )
 from exochain.models._resources import BUILTIN_MODELS, example_robot_data_robots
-from exochain.models.extensions import Passive
 from exochain.models.loading import load_model
 from exochain.scenarios.scenario import (
     Scenario,
@@ -34,7 +34,7 @@ from exochain.scenarios.scenario import (
     load_scenario,
     run_scenario,
 )
-from exochain.simulation.api import INTEGRATORS, simulate, simulate_batch
+from exochain.simulation import INTEGRATORS, Integrator, SimulationOptions, simulate, simulate_batch
 from exochain.simulation.trajectory import Trajectory
 
 __version__ = "0.1.0"
@@ -46,7 +46,9 @@ __all__ = [
     "ClosedForm",
     "CoordinatesError",
     "ExochainError",
+    "ExoskeletonSpec",
     "Force",
+    "Integrator",
     "MatrixForm",
     "ModelError",
     "PaperCoordinates",
@@ -57,7 +59,9 @@ __all__ = [
     "Scenario",
     "ScenarioError",
     "ScenarioRun",
+    "SegmentPair",
     "SimulationDiverged",
+    "SimulationOptions",
     "Spring",
     "Strap",
     "SyncMode",

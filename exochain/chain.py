@@ -1,4 +1,4 @@
-"""The `Chain`: a Pinocchio model with its visuals, passive elements and paper coordinates."""
+"""The `Chain`: a Pinocchio model with its visuals, extension elements and paper coordinates."""
 
 from __future__ import annotations
 
@@ -11,8 +11,8 @@ import numpy.typing as npt
 import pinocchio as pin
 
 from exochain.coordinates import PaperCoordinates, paper_coordinates
+from exochain.elements import ExoskeletonSpec, Passive
 from exochain.errors import CoordinatesError, ParameterError
-from exochain.models.extensions import Passive
 
 COORDS = ("joint", "paper")
 
@@ -29,6 +29,7 @@ class Chain:
         urdf: The URDF text the model was built from.
         params: The model file's parameters (xacro arguments with their values), if any.
         source: Where the chain came from (builtin name, path or ``"<string>"``).
+        exoskeleton: Its ``<exoskeleton>`` element: segment pairs, straps and actuators.
     """
 
     name: str
@@ -38,6 +39,7 @@ class Chain:
     urdf: str
     params: Mapping[str, str] = field(default_factory=dict)
     source: str = "<string>"
+    exoskeleton: ExoskeletonSpec = field(default_factory=ExoskeletonSpec)
 
     @functools.cached_property
     def data(self) -> pin.Data:
@@ -58,6 +60,11 @@ class Chain:
     def nv(self) -> int:
         """Number of velocity coordinates (degrees of freedom)."""
         return int(self.model.nv)
+
+    @property
+    def is_exoskeleton(self) -> bool:
+        """Whether the chain declares human/exoskeleton segment pairs."""
+        return bool(self.exoskeleton.pairs)
 
     @property
     def g(self) -> float:
@@ -89,6 +96,61 @@ class Chain:
         if check_coords(coords) == "paper":
             return self.paper.names
         return self.joint_names
+
+    @functools.cached_property
+    def _joint_slices(self) -> tuple[tuple[int, int, int, int], ...]:
+        model = self.model
+        return tuple(
+            (model.idx_qs[j], model.nqs[j], model.idx_vs[j], model.nvs[j])
+            for j in range(1, model.njoints)
+        )
+
+    def angles(self, q: npt.ArrayLike) -> np.ndarray:
+        """Return configurations (..., nq) as one value per velocity coordinate (..., nv).
+
+        The identity for revolute and prismatic joints; a continuous joint's ``(cos, sin)``
+        becomes its angle ``atan2(sin, cos)`` in (-pi, pi].
+
+        Raises:
+            CoordinatesError: A joint with several degrees of freedom (free, spherical).
+        """
+        q = np.asarray(q, dtype=float)
+        if self.nq == self.nv:
+            return q
+        out = np.empty((*q.shape[:-1], self.nv))
+        for iq, nq, iv, nv in self._joint_slices:
+            if nq == nv:
+                out[..., iv : iv + nv] = q[..., iq : iq + nq]
+            elif (nq, nv) == (2, 1):
+                out[..., iv] = np.arctan2(q[..., iq + 1], q[..., iq])
+            else:
+                raise CoordinatesError(self._multi_dof(iv))
+        return out
+
+    def configuration(self, angles: npt.ArrayLike) -> np.ndarray:
+        """Return one value per velocity coordinate (..., nv) as configurations (..., nq).
+
+        The inverse of `angles`: a continuous joint's angle becomes ``(cos, sin)``.
+        """
+        angles = self._checked(angles)
+        if self.nq == self.nv:
+            return angles
+        out = np.empty((*angles.shape[:-1], self.nq))
+        for iq, nq, iv, nv in self._joint_slices:
+            if nq == nv:
+                out[..., iq : iq + nq] = angles[..., iv : iv + nv]
+            elif (nq, nv) == (2, 1):
+                out[..., iq], out[..., iq + 1] = np.cos(angles[..., iv]), np.sin(angles[..., iv])
+            else:
+                raise CoordinatesError(self._multi_dof(iv))
+        return out
+
+    def _multi_dof(self, iv: int) -> str:
+        joint = next(j for j in range(1, self.model.njoints) if self.model.idx_vs[j] == iv)
+        return (
+            f"{self.name}: joint {self.model.names[joint]!r} has {self.model.nvs[joint]} DOF; "
+            "accepted: revolute, prismatic and continuous joints"
+        )
 
     def to_paper(self, q: npt.ArrayLike) -> np.ndarray:
         """Map joint coordinates (or velocities) of shape (..., nv) to paper coordinates."""

@@ -70,8 +70,7 @@ def _assignments(option: str, items: Sequence[str]) -> dict[str, float]:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from exochain.forces import Relay
-    from exochain.models.exoskeleton import exo_relay
+    from exochain.forces import Relay, exo_relay
     from exochain.models.limbs import mount, reduce_chain
     from exochain.models.loading import load_model
     from exochain.scenarios.run import run

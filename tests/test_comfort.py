@@ -10,7 +10,7 @@ import pytest
 
 from exochain import ParameterError, Relay, Trajectory, load_model, simulate
 from exochain.analysis.comfort import actuator_power, comfort
-from exochain.models.exoskeleton import exo_relay, spec
+from exochain.forces import exo_relay
 
 F = 0.8  # Hz
 A = 0.3  # rad
@@ -23,7 +23,7 @@ def _synthetic(chain, lag: float = LAG, periods: int = 12):  # type: ignore[no-u
     t = np.linspace(0.0, periods / F, periods * 400 + 1)
     q = np.zeros((t.size, chain.nv))
     v = np.zeros_like(q)
-    exo = {pair.exo for pair in spec(chain).pairs}
+    exo = {pair.exo for pair in chain.exoskeleton.pairs}
     for i, name in enumerate(chain.paper.names):
         if name == "x":
             continue

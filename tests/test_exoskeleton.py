@@ -7,8 +7,9 @@ import pytest
 
 from exochain import ModelError, ParameterError, Strap, load_model, model_forces, simulate
 from exochain.dynamics.terms import bias, gravity, mass_matrix
-from exochain.models.exoskeleton import exo_relay, is_exoskeleton, load_person, person_params, spec
+from exochain.forces import exo_relay
 from exochain.models.limbs import reduce_chain
+from exochain.models.people import load_person, person_params
 from tests.conftest import mujoco_dynamics, random_states
 
 HUMAN = {"m0": 45.0, "m1": 10.0, "m2": 4.3, "l1": 0.42, "l2": 0.5}
@@ -35,17 +36,17 @@ def test_exo_models_joints_coordinates_and_pairs() -> None:
     paper = load_model("exo_paper")
     assert paper.joint_names == ("base_x", "hip_a", "knee_a", "hip_exo", "knee_exo")
     assert paper.paper.names == ("x", "phi1", "phi2", "phi3", "phi4")
-    assert [(p.human, p.exo, p.strapped) for p in spec(paper).pairs] == [
+    assert [(p.human, p.exo, p.strapped) for p in paper.exoskeleton.pairs] == [
         ("phi1", "phi3", False),
         ("phi2", "phi4", False),
     ]
-    assert spec(paper).actuators == ("hip_exo", "knee_exo")
+    assert paper.exoskeleton.actuators == ("hip_exo", "knee_exo")
     assert not any(isinstance(f, Strap) for f in model_forces(paper))  # the paper's: no straps
     strapped = load_model("exo_strapped")
     assert strapped.paper.names == (
         "x", "phi1", "phi2", "phi1_exo", "phi2_exo", "phi3", "phi4", "phi3_exo", "phi4_exo"
     )  # fmt: skip
-    pairs = spec(strapped).pairs
+    pairs = strapped.exoskeleton.pairs
     assert [(p.human, p.exo) for p in pairs] == [
         ("phi1", "phi1_exo"), ("phi2", "phi2_exo"), ("phi3", "phi3_exo"), ("phi4", "phi4_exo")
     ]  # fmt: skip
@@ -54,7 +55,7 @@ def test_exo_models_joints_coordinates_and_pairs() -> None:
     assert len(strap.pairs) == 4
     rigid = load_model("exo_strapped", attach="rigid")
     assert rigid.joint_names == ("base_x", *LEGS)
-    assert not is_exoskeleton(rigid) and spec(rigid).actuators == LEGS
+    assert not rigid.is_exoskeleton and rigid.exoskeleton.actuators == LEGS
 
 
 @pytest.mark.parametrize("name", ["exo_paper", "exo_strapped"])
@@ -228,10 +229,10 @@ def test_bad_exoskeleton_parameters_are_one_line_errors(
 def test_a_bad_exoskeleton_element_is_a_model_error() -> None:
     text = load_model("exo_paper").urdf.replace('exo="hip_exo"', 'exo="hip_exoo"')
     with pytest.raises(ModelError, match="<exoskeleton> names joint 'hip_exoo'"):
-        spec(load_model(text))
+        load_model(text)
     text = load_model("exo_paper").urdf.replace('stiffness="0"', 'stiffness="-1"', 1)
     with pytest.raises(ModelError, match="stiffness='-1'"):
-        spec(load_model(text))
+        load_model(text)
 
 
 def test_the_closed_form_equations_write_the_straps_out() -> None:

@@ -19,6 +19,7 @@ from exochain import (
     simulate_batch,
 )
 from exochain.simulation._fast import stepper as _fastpath
+from exochain.simulation.integrators import SemiImplicitEuler
 from exochain.simulation.system import System, parallel_aba, single_aba
 from tests.conftest import DISTRIBUTED, PENDULUM_URDF
 
@@ -114,12 +115,12 @@ CASES: dict[str, tuple[Callable[[], object], list, list[float]]] = {
 }
 
 
-def _both(monkeypatch: pytest.MonkeyPatch, run: Callable[[], Trajectory]) -> list[Trajectory]:
-    results = []
-    for enabled in (False, True):
-        monkeypatch.setattr(_fastpath, "ENABLED", enabled)
-        results.append(run())
-    return results
+def _both(run: Callable[..., Trajectory]) -> list[Trajectory]:
+    """The run through the general loop, then through the default (fused where it can) path."""
+    general = run(integrator=SemiImplicitEuler(fused=False))
+    fast = run(integrator="semi-implicit")
+    assert (general.meta["path"], fast.meta["path"]) == ("general", "fused")
+    return [general, fast]
 
 
 def _assert_same(general: Trajectory, fast: Trajectory) -> None:
@@ -129,20 +130,17 @@ def _assert_same(general: Trajectory, fast: Trajectory) -> None:
             assert actual is None
         else:
             np.testing.assert_array_equal(actual, expected, err_msg=name)
-    assert fast.meta == general.meta
+    assert {**fast.meta, "path": ""} == {**general.meta, "path": ""}
 
 
 @pytest.mark.parametrize("record_every", [1, 3])
 @pytest.mark.parametrize("case", sorted(CASES))
-def test_single_run_is_the_general_run(
-    case: str, record_every: int, monkeypatch: pytest.MonkeyPatch
-) -> None:
+def test_single_run_is_the_general_run(case: str, record_every: int) -> None:
     make, forces, q0 = CASES[case]
     chain = make()
     assert _fastpath.supports(System(chain, forces, batch=1, aba=single_aba(chain)))
     general, fast = _both(
-        monkeypatch,
-        lambda: simulate(
+        lambda **kw: simulate(
             chain,
             q0,
             np.zeros(len(q0)),
@@ -150,6 +148,7 @@ def test_single_run_is_the_general_run(
             t_end=1.5,
             dt=1e-3,
             record_every=record_every,
+            **kw,
         ),
     )
     _assert_same(general, fast)
@@ -157,9 +156,7 @@ def test_single_run_is_the_general_run(
 
 @pytest.mark.parametrize("record_every", [1, 4])
 @pytest.mark.parametrize("case", sorted(CASES))
-def test_batch_is_the_general_batch(
-    case: str, record_every: int, monkeypatch: pytest.MonkeyPatch, rng: np.random.Generator
-) -> None:
+def test_batch_is_the_general_batch(case: str, record_every: int, rng: np.random.Generator) -> None:
     make, forces, q0 = CASES[case]
     chain = make()
     B, n = 6, len(q0)
@@ -167,26 +164,36 @@ def test_batch_is_the_general_batch(
     v0s = rng.uniform(-1.0, 1.0, (B, n))
     v0s[::2] = 0.0  # half the members start at rest: hard relays resolve their signs
     general, fast = _both(
-        monkeypatch,
-        lambda: simulate_batch(
-            chain, q0s, v0s, forces=forces, t_end=1.0, dt=1e-3, record_every=record_every
+        lambda **kw: simulate_batch(
+            chain,
+            q0s,
+            v0s,
+            forces=forces,
+            t_end=1.0,
+            dt=1e-3,
+            record_every=record_every,
+            **kw,
         ),
     )
     _assert_same(general, fast)
 
 
 @pytest.mark.parametrize("members", [5, 1])
-def test_per_member_parameters(
-    members: int, monkeypatch: pytest.MonkeyPatch, rng: np.random.Generator
-) -> None:
+def test_per_member_parameters(members: int, rng: np.random.Generator) -> None:
     chain = load_model("model1", c_x=800.0, k0=20.0, k1=0.4, k2=0.4)
     q0s = np.column_stack([np.zeros(members), rng.uniform(-0.5, 0.5, (members, 2))])
     gains = np.column_stack([np.zeros(members), rng.uniform(0.5, 2.0, (members, 2))])
     forces = [Relay(gains), Spring(rng.uniform(0.0, 200.0, (members, 3)))]
     general, fast = _both(
-        monkeypatch,
-        lambda: simulate_batch(
-            chain, q0s, np.zeros((members, 3)), forces=forces, t_end=1.0, dt=1e-3, energy=True
+        lambda **kw: simulate_batch(
+            chain,
+            q0s,
+            np.zeros((members, 3)),
+            forces=forces,
+            t_end=1.0,
+            dt=1e-3,
+            energy=True,
+            **kw,
         ),
     )
     _assert_same(general, fast)
@@ -198,8 +205,7 @@ def test_diverged_members_are_marked_the_same(monkeypatch: pytest.MonkeyPatch) -
     v0s = np.array([[0, 0.5, 0], [0, 30.0, 0], [0, 0, 0], [0, 0, -25.0]])
     for relay in (Relay([0, 0.5, 0.5]), Relay([0, 0.5, 0.5], smoothing="saturation")):
         general, fast = _both(
-            monkeypatch,
-            lambda relay=relay: simulate_batch(
+            lambda relay=relay, **kw: simulate_batch(
                 chain,
                 q0s,
                 v0s,
@@ -208,6 +214,7 @@ def test_diverged_members_are_marked_the_same(monkeypatch: pytest.MonkeyPatch) -
                 dt=1e-3,
                 on_divergence="nan",
                 record_every=3,
+                **kw,
             ),
         )
         _assert_same(general, fast)
@@ -224,14 +231,13 @@ def test_diverged_members_are_marked_the_same(monkeypatch: pytest.MonkeyPatch) -
     ],
 )
 def test_divergence_is_reported_at_the_same_step(
-    source: str, q0: list, v0: list, options: dict, monkeypatch: pytest.MonkeyPatch
+    source: str, q0: list, v0: list, options: dict
 ) -> None:
     chain = load_model(source)
     messages = []
-    for enabled in (False, True):
-        monkeypatch.setattr(_fastpath, "ENABLED", enabled)
+    for integrator in (SemiImplicitEuler(fused=False), "semi-implicit"):
         with pytest.raises(SimulationDiverged, match="simulation diverged at t=") as error:
-            simulate(chain, q0, v0, t_end=3.0, **{"dt": 1e-3, **options})
+            simulate(chain, q0, v0, t_end=3.0, integrator=integrator, **{"dt": 1e-3, **options})
         messages.append(str(error.value))
     assert messages[0] == messages[1]
 

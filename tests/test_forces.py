@@ -27,7 +27,8 @@ def test_smoothed_relay(smoothing: str, expected: float) -> None:
         [[0.0, 2.0 * expected, 2.0 * (1.0 if smoothing == "saturation" else np.tanh(10.0))]],
         rtol=1e-15,
     )
-    assert relay.at_rest(np.zeros((1, 3))) is None  # a smooth relay needs no rest rule
+    law = relay.elementwise()  # a smooth relay needs no rest rule: its law says it is smooth
+    assert law is not None and law.smoothing == smoothing
 
 
 def test_gains_by_coordinate_name_and_per_batch_member() -> None:

@@ -10,8 +10,8 @@ import pytest
 
 from exochain import CoordinatesError, Trajectory, load_model
 from exochain.cli import main
+from exochain.forces import exo_relay
 from exochain.models._resources import example_robot_data_share
-from exochain.models.exoskeleton import exo_relay
 from exochain.scenarios.run import default_pair, default_state, run, run_limb
 
 SHARE = example_robot_data_share()

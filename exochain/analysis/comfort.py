@@ -2,7 +2,7 @@
 
 The paper: "the movement of the exoskeleton must minimally keep up with the endoskeleton,
 otherwise the person in the exoskeleton will be uncomfortable". For each human segment and the
-exoskeleton segment beside it (the chain's `exochain.models.exoskeleton.SegmentPair`):
+exoskeleton segment beside it (the chain's `exochain.elements.SegmentPair`):
 
 - the phase lag, ``phase(human) - phase(exo)`` by `exochain.analysis.sync.analyze` (positive: the
   exoskeleton lags), in degrees and in seconds (``lag / (360 f)``), with the sync mode;
@@ -31,7 +31,6 @@ from exochain.analysis import sync
 from exochain.chain import Chain
 from exochain.errors import ExochainError, ParameterError
 from exochain.forces import Force
-from exochain.models.exoskeleton import spec
 from exochain.simulation.trajectory import Trajectory
 
 
@@ -105,7 +104,7 @@ def comfort(
     """Compute the comfort measures of a single-run trajectory of a human-plus-exoskeleton chain.
 
     Args:
-        chain: The chain, with an ``<exoskeleton>`` element (`exochain.models.exoskeleton`).
+        chain: The chain, with an ``<exoskeleton>`` element (`exochain.models.extensions`).
         traj: A single run of ``chain`` (with paper coordinates).
         actuators: The exoskeleton's actuator forces, as passed to `exochain.simulate`.
         window: (start, end) analysis window, s (default: `exochain.analysis.sync.analyze`'s).
@@ -124,7 +123,7 @@ def comfort(
     t, q, v = traj.t, traj.q_paper, traj.v_paper
     assert v is not None
     names = list(chain.paper.names)
-    pairs = spec(chain).pairs
+    pairs = chain.exoskeleton.pairs
     signals = [(q[:, names.index(n)], n) for p in pairs for n in (p.human, p.exo)]
     w0, w1 = _window(t, window, signals)
     inside = (t >= w0) & (t <= w1)

@@ -181,10 +181,9 @@ def _passive_matrices(chain: Chain, coords: str) -> tuple[np.ndarray, np.ndarray
     T = chain.paper.T
     # The absolute dampers act on p' = T q': in joint space their matrix is T^T D T.
     D = D_joint + T.T @ np.diag(passive.absolute_damping) @ T
-    from exochain.models.exoskeleton import spec  # straps: on s = p_exo - p_human = (T^T d) . q
-
+    # Straps: on s = p_exo - p_human = (T^T d) . q.
     names = chain.paper.names
-    for pair in spec(chain).pairs:
+    for pair in chain.exoskeleton.pairs:
         d = np.zeros(len(names))
         d[names.index(pair.exo)], d[names.index(pair.human)] = 1.0, -1.0
         s = T.T @ d

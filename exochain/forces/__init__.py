@@ -1,9 +1,27 @@
-"""Generalized forces: relay control, viscous resistance, springs, straps, user callables."""
+"""Generalized forces: relay control, viscous resistance, springs, straps, user callables.
 
-from exochain.forces.base import Force
-from exochain.forces.passive import Spring, ViscousDamping, model_forces
+Owns the `Force` interface (`base`), one module per force, and the forces a model file
+declares (`model`). Imports the chain and the errors only; the simulation imports it.
+"""
+
+from exochain.forces.base import Force, LinearDamping, LinearSpring, RelayLaw
+from exochain.forces.damping import ViscousDamping
+from exochain.forces.model import exo_relay, model_forces
 from exochain.forces.relay import Relay
+from exochain.forces.spring import Spring
 from exochain.forces.strap import Strap
 from exochain.forces.user import UserForce
 
-__all__ = ["Force", "Relay", "Spring", "Strap", "UserForce", "ViscousDamping", "model_forces"]
+__all__ = [
+    "Force",
+    "LinearDamping",
+    "LinearSpring",
+    "Relay",
+    "RelayLaw",
+    "Spring",
+    "Strap",
+    "UserForce",
+    "ViscousDamping",
+    "exo_relay",
+    "model_forces",
+]

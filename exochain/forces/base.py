@@ -3,6 +3,12 @@
 Every force is vectorised over a leading batch axis: it takes ``q, v`` of shape (B, n) in its
 own coordinates and returns (B, n). A force on paper coordinates acts in joint space as
 ``Q = T^T Q_paper`` (the virtual power ``Q . q' = Q_paper . p'`` is the same).
+
+A force says what it is, so that the simulation never asks its type: the energy it stores
+(`Force.potential`, counted in ``Trajectory.potential``) and the force of that energy
+(`Force.conservative`, left out of the work the reference integrator integrates), its linear
+damping matrix (`Force.damping_matrix`, taken implicitly by the implicit-damping integrator),
+and whether it is an elementwise law the fast path can fuse (`Force.elementwise`).
 """
 
 from __future__ import annotations
@@ -10,6 +16,8 @@ from __future__ import annotations
 import abc
 import copy
 from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 import numpy.typing as npt
@@ -21,14 +29,53 @@ from exochain.errors import ParameterError
 UNBOUND = np.empty((0, 0))
 
 
+@dataclass(frozen=True, eq=False)
+class LinearDamping:
+    """The law ``Q = -k v`` per coordinate; ``coefficients`` (B, n)."""
+
+    coefficients: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class LinearSpring:
+    """The law ``Q = -c (q - rest)`` per coordinate; ``stiffness`` and ``rest`` (B, n)."""
+
+    stiffness: np.ndarray
+    rest: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class RelayLaw:
+    """The law ``Q = E s(v)`` per coordinate; ``gains`` (B, n).
+
+    ``smoothing`` None is ``s = sign`` (a hard relay, resolved at zero velocity), ``"tanh"``
+    ``tanh(v / eps)``, ``"saturation"`` ``clip(v / eps, -1, 1)``.
+    """
+
+    gains: np.ndarray
+    smoothing: str | None
+    eps: float
+
+
+# The laws the fast path fuses into straight-line code.
+ElementwiseLaw = LinearDamping | LinearSpring | RelayLaw
+
+
+def broadcast_parameter(values: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Return (B, n) ``values`` shaped (B, 1, ..., 1, n) to broadcast against ``q`` (B, ..., n)."""
+    return values.reshape(values.shape[0], *([1] * (q.ndim - 2)), values.shape[1])
+
+
 class Force(abc.ABC):
     """A generalized force term.
 
     Attributes:
         coords: ``"joint"`` or ``"paper"``: the coordinates it reads and acts on.
+        parameters: Names of the bound (B, n) arrays that may differ per batch member.
     """
 
     coords: str
+    parameters: ClassVar[tuple[str, ...]] = ()
 
     def __init__(self, *, coords: str) -> None:
         self.coords = check_coords(coords)
@@ -55,10 +102,37 @@ class Force(abc.ABC):
     def _bind(self, chain: Chain, batch: int) -> None:
         """Broadcast the force's parameters for ``chain`` and ``batch``."""
 
+    def member(self, index: int) -> Force:
+        """Return this bound force for batch member ``index`` alone (a batch of one)."""
+        single = copy.copy(self)
+        for name in self.parameters:
+            values = getattr(self, name)
+            setattr(single, name, values[index : index + 1].copy())
+        return single
+
+    def potential(self, q: np.ndarray) -> np.ndarray:
+        """Return the energy the force stores at ``q`` (B, ..., n), shape (B, ...), J.
+
+        Zero unless the force has a conservative part (springs, strap springs).
+        """
+        return np.zeros(q.shape[:-1])
+
+    def conservative(self, q: np.ndarray) -> np.ndarray:
+        """Return the force ``-dV/dq`` (B, n) of the stored energy `potential` at ``q``."""
+        return np.zeros_like(q)
+
     @property
-    def is_linear_damping(self) -> bool:
-        """Whether the force is ``-D v`` with a constant diagonal ``D`` (for implicit damping)."""
+    def is_conservative(self) -> bool:
+        """Whether the whole force is `conservative`: it stores all the work it does."""
         return False
+
+    def damping_matrix(self) -> np.ndarray | None:
+        """Return ``D`` (B, n, n) if the force is ``-D v`` with constant ``D``, else None."""
+        return None
+
+    def elementwise(self) -> ElementwiseLaw | None:
+        """Return the force as an elementwise law the fast path can fuse, or None."""
+        return None
 
 
 def per_coordinate(

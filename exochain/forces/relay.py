@@ -9,7 +9,7 @@ import numpy.typing as npt
 
 from exochain.chain import Chain
 from exochain.errors import ParameterError
-from exochain.forces.base import UNBOUND, Force, per_coordinate
+from exochain.forces.base import UNBOUND, Force, RelayLaw, per_coordinate
 
 SMOOTHINGS = (None, "tanh", "saturation")
 
@@ -21,7 +21,8 @@ class Relay(Force):
     of the net acceleration the rest of the system gives that coordinate (the limit of the
     smoothed relay as its width goes to zero): a leg released at rest away from the vertical
     starts at once instead of staying frozen because ``sign(0) = 0``. The integrators resolve
-    that case through `at_rest`; a coordinate whose net acceleration is zero too stays at rest.
+    that case (a `RelayLaw` with ``smoothing`` None); a coordinate whose net acceleration is
+    zero too stays at rest.
 
     Args:
         gains: ``E``, one per coordinate: (n,), (B, n) for a batch, or a mapping by coordinate
@@ -31,6 +32,8 @@ class Relay(Force):
             (``clip(v / eps, -1, 1)``): a smooth right-hand side.
         eps: Width of the smoothing, rad/s (or m/s).
     """
+
+    parameters = ("gains",)
 
     def __init__(
         self,
@@ -65,12 +68,11 @@ class Relay(Force):
         """Return ``E s(v)``, shape (B, n)."""
         return self.gains * self.switch(v)
 
-    def at_rest(self, v: np.ndarray) -> np.ndarray | None:
-        """Return the (B, n) mask of driven coordinates at exactly zero velocity, or None."""
-        if self.smoothing is not None:
+    def elementwise(self) -> RelayLaw | None:
+        """Return the relay's law (None for a subclass that computes another force)."""
+        if type(self).__call__ is not Relay.__call__ or type(self).switch is not Relay.switch:
             return None
-        mask = (v == 0.0) & (self.gains != 0.0)
-        return mask if mask.any() else None
+        return RelayLaw(self.gains, self.smoothing, self.eps)
 
     def __repr__(self) -> str:
         return f"Relay({self.gains_input!r}, coords={self.coords!r}, smoothing={self.smoothing!r})"

@@ -60,9 +60,18 @@ class Strap(Force):
         return -self.stiffness * angle - self.damping * rate
 
     def potential(self, q: np.ndarray) -> np.ndarray:
-        """Return the energy held by the strap springs, (...,), J, for paper coordinates q."""
+        """Return the energy held by the strap springs, (B, ...), J, for paper coordinates q."""
         angle = q[..., self.exo] - q[..., self.human]
         return 0.5 * np.sum(self.stiffness * angle**2, axis=-1)
+
+    def conservative(self, q: np.ndarray) -> np.ndarray:
+        """Return the strap springs' force (B, n): the straps at rest."""
+        return self(0.0, q, np.zeros_like(q))
+
+    @property
+    def is_conservative(self) -> bool:
+        """Whether the straps have no damping."""
+        return not np.any(self.damping)
 
     def __call__(self, t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Return the generalized force (B, n) of the straps in paper coordinates."""

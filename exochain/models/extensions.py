@@ -1,7 +1,7 @@
-"""Passive elements of a chain: joint dampers, dampers on absolute link angles, base springs.
+"""The exochain URDF extension elements, read once when a model loads.
 
 Pinocchio reads URDF ``<dynamics damping>`` into ``model.damping`` but never applies it; the
-exochain extension element (ignored by other URDF parsers) adds what URDF cannot say::
+``<exochain>`` element (ignored by other URDF parsers) adds what URDF cannot say::
 
     <exochain>
       <coordinate joint="base_x" name="x"/>           paper coordinate name of a joint
@@ -9,100 +9,126 @@ exochain extension element (ignored by other URDF parsers) adds what URDF cannot
       <absolute_damper joint="knee_a" coefficient="2"/>  -k phi' on the joint's child link's
                                                          absolute angle (the paper's eq (5))
     </exochain>
+
+A model file declares its exoskeleton in an ``<exoskeleton>`` element::
+
+    <exoskeleton>
+      <pair human="hip_a" exo="hip_a_exo" stiffness="300" damping="3"/>
+      <actuator joint="hip_a_exo"/>
+    </exoskeleton>
+
+A ``pair`` names the joints whose child links are a human segment and the exoskeleton segment
+strapped to it; its strap is a torsional spring-damper on the difference of their absolute
+angles (`exochain.forces.Strap`; both values 0: no strap, the pair only matters to
+`exochain.analysis.comfort`). An ``actuator`` names a joint the exoskeleton drives.
+`parse_extensions` turns both elements into the `Passive` and `ExoskeletonSpec` a `Chain`
+carries.
 """
 
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
-from dataclasses import dataclass, field
+from collections.abc import Sequence
 
 import numpy as np
-import numpy.typing as npt
+import pinocchio as pin
 
-from exochain.errors import ModelError
-
-
-def _readonly(values: npt.ArrayLike) -> np.ndarray:
-    array = np.array(values, dtype=float)
-    array.setflags(write=False)
-    return array
+from exochain.coordinates import paper_coordinates
+from exochain.elements import ExoskeletonSpec, Passive, SegmentPair, readonly
+from exochain.errors import CoordinatesError, ModelError
 
 
-@dataclass(frozen=True)
-class Passive:
-    """Passive elements in joint space, one value per velocity coordinate.
-
-    Attributes:
-        joint_damping: (nv,) viscous coefficients on the joint rates (URDF ``<dynamics>``).
-        absolute_damping: (nv,) viscous coefficients on the paper coordinate of each joint (its
-            child link's absolute angle, or the base coordinate): the paper's link resistance.
-        stiffness: (nv,) linear spring coefficients on the joint coordinates, rest at zero.
-        coordinate_names: Paper coordinate names declared by the model file, by joint name.
-    """
-
-    joint_damping: np.ndarray
-    absolute_damping: np.ndarray
-    stiffness: np.ndarray
-    coordinate_names: dict[str, str] = field(default_factory=dict)
-
-    @property
-    def is_conservative(self) -> bool:
-        """Whether the chain dissipates nothing (springs only)."""
-        return not (np.any(self.joint_damping) or np.any(self.absolute_damping))
-
-
-def parse_passive(urdf_text: str, joint_names: list[str], joint_damping: np.ndarray) -> Passive:
-    """Read the exochain extension element of a URDF.
+def parse_extensions(urdf_text: str, model: pin.Model) -> tuple[Passive, ExoskeletonSpec]:
+    """Read the ``<exochain>`` and ``<exoskeleton>`` elements of a URDF for ``model``.
 
     Args:
         urdf_text: The URDF document.
-        joint_names: The chain's joints in velocity order (one DOF each where elements apply).
-        joint_damping: (nv,) the URDF ``<dynamics damping>`` values, as Pinocchio read them.
+        model: The Pinocchio model built from it (joints in velocity order, ``model.damping``).
 
     Raises:
-        ModelError: An element names a joint the chain does not have, or a bad number.
+        ModelError: An element names a joint the chain does not have, has a bad number, or
+            pairs segments of a chain without paper coordinates.
     """
+    root = ET.fromstring(urdf_text)
+    joints = list(model.names[1:])
+    passive = _passive(root, joints, np.array(model.damping))
+    return passive, _exoskeleton(root, joints, model, passive)
+
+
+def _passive(root: ET.Element, joints: list[str], joint_damping: np.ndarray) -> Passive:
     nv = len(joint_damping)
     stiffness = np.zeros(nv)
     absolute = np.zeros(nv)
     names: dict[str, str] = {}
-    root = ET.fromstring(urdf_text)
     for ext in root.findall("exochain"):
         for element in ext:
             joint = element.get("joint", "")
-            if joint not in joint_names:
+            if joint not in joints:
                 raise ModelError(
                     f"<exochain><{element.tag}> names joint {joint!r}, which is not in the model; "
-                    f"joints: {', '.join(joint_names)}"
+                    f"joints: {', '.join(joints)}"
                 )
-            index = joint_names.index(joint)
+            index = joints.index(joint)
             if element.tag == "coordinate":
                 names[joint] = element.get("name", joint)
             elif element.tag == "spring":
-                stiffness[index] = _non_negative(element, "stiffness")
+                stiffness[index] = _non_negative(element, "stiffness", default=None)
             elif element.tag == "absolute_damper":
-                absolute[index] = _non_negative(element, "coefficient")
+                absolute[index] = _non_negative(element, "coefficient", default=None)
             else:
                 raise ModelError(
                     f"unknown element <{element.tag}> in <exochain>; "
                     "accepted: coordinate, spring, absolute_damper"
                 )
     return Passive(
-        joint_damping=_readonly(joint_damping),
-        absolute_damping=_readonly(absolute),
-        stiffness=_readonly(stiffness),
+        joint_damping=readonly(joint_damping),
+        absolute_damping=readonly(absolute),
+        stiffness=readonly(stiffness),
         coordinate_names=names,
     )
 
 
-def _non_negative(element: ET.Element, attribute: str) -> float:
-    text = element.get(attribute, "")
+def _exoskeleton(
+    root: ET.Element, joints: Sequence[str], model: pin.Model, passive: Passive
+) -> ExoskeletonSpec:
+    raw: list[tuple[str, str, float, float]] = []
+    actuators: list[str] = []
+    for element in root.findall("exoskeleton"):
+        for child in element:
+            if child.tag == "pair":
+                human, exo = child.get("human", ""), child.get("exo", "")
+                stiffness = _non_negative(child, "stiffness", default="0")
+                raw.append((human, exo, stiffness, _non_negative(child, "damping", default="0")))
+            elif child.tag == "actuator":
+                actuators.append(child.get("joint", ""))
+            else:
+                raise ModelError(
+                    f"unknown element <{child.tag}> in <exoskeleton>; accepted: pair, actuator"
+                )
+    for name in [*actuators, *(j for p in raw for j in p[:2])]:
+        if name not in joints:
+            raise ModelError(
+                f"<exoskeleton> names joint {name!r}, which is not in {model.name}; "
+                f"joints: {', '.join(joints)}"
+            )
+    pairs = []
+    if raw:
+        try:
+            paper = paper_coordinates(model, passive.coordinate_names).names
+        except CoordinatesError as exc:
+            raise ModelError(f"<exoskeleton> pairs need paper coordinates: {exc}") from None
+        names = dict(zip(joints, paper, strict=True))
+        for human, exo, stiffness, damping in raw:
+            pairs.append(SegmentPair(human, exo, names[human], names[exo], stiffness, damping))
+    return ExoskeletonSpec(pairs=tuple(pairs), actuators=tuple(actuators))
+
+
+def _non_negative(element: ET.Element, attribute: str, *, default: str | None) -> float:
+    text = element.get(attribute, default)
     try:
-        value = float(text)
+        value = float(text) if text is not None else float("nan")
     except ValueError:
-        raise ModelError(
-            f"<{element.tag} {attribute}={text!r}> is not a number; accepted: a value >= 0"
-        ) from None
-    if not np.isfinite(value) or value < 0:
+        value = float("nan")
+    if not (np.isfinite(value) and value >= 0):
         raise ModelError(f"<{element.tag} {attribute}={text!r}>: accepted: a finite value >= 0")
     return value

@@ -34,7 +34,7 @@ import pinocchio as pin
 from exochain.chain import Chain
 from exochain.errors import ModelError, ParameterError
 from exochain.models import _resources, _xacro
-from exochain.models.extensions import parse_passive
+from exochain.models.extensions import parse_extensions
 from exochain.models.loading import _check_builtin, _urdf_text, build_chain
 
 BASES = ("slider", "planar", "fixed")
@@ -196,7 +196,7 @@ def reduce_chain(
     kept = tuple(reduced.names[1:])
     if kept != tuple(n for n in names if n in keep):
         raise ModelError(f"{chain.name}: the reduced joints {list(kept)} are not those kept")
-    passive = parse_passive(urdf, list(kept), np.array(reduced.damping))
+    passive, exoskeleton = parse_extensions(urdf, reduced)
     return Chain(
         name=chain.name,
         model=reduced,
@@ -205,6 +205,7 @@ def reduce_chain(
         urdf=urdf,
         params={**chain.params, "keep": ",".join(n for n in names if n in keep)},
         source=chain.source,
+        exoskeleton=exoskeleton,
     )
 
 

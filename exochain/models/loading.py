@@ -12,7 +12,7 @@ import pinocchio as pin
 from exochain.chain import Chain
 from exochain.errors import ModelError, ParameterError
 from exochain.models import _resources, _xacro
-from exochain.models.extensions import parse_passive
+from exochain.models.extensions import parse_extensions
 
 # Arguments of the builtin models that must be positive, or non-negative, numbers.
 _POSITIVE = ("m1", "m2", "l1", "l2", "m_exo1", "m_exo2")
@@ -184,7 +184,7 @@ def build_chain(
         raise ModelError(
             f"cannot load the visual geometry of {source}: {_first_line(exc)}"
         ) from None
-    passive = parse_passive(urdf, list(model.names[1:]), np.array(model.damping))
+    passive, exoskeleton = parse_extensions(urdf, model)
     return Chain(
         name=model.name,
         model=model,
@@ -193,6 +193,7 @@ def build_chain(
         urdf=urdf,
         params=dict(params or {}),
         source=source,
+        exoskeleton=exoskeleton,
     )
 
 

@@ -29,7 +29,6 @@ from exochain.analysis.sync import SyncResult, analyze
 from exochain.chain import Chain
 from exochain.errors import ExochainError, ParameterError
 from exochain.forces import Force
-from exochain.models.exoskeleton import spec
 from exochain.simulation.api import simulate
 from exochain.simulation.trajectory import Trajectory
 
@@ -99,7 +98,7 @@ def default_pair(chain: Chain) -> tuple[str, str] | None:
     if not chain.is_planar:
         return None
     model, paper = chain.model, chain.paper
-    exo = {p.exo_joint for p in spec(chain).pairs}
+    exo = {p.exo_joint for p in chain.exoskeleton.pairs}
     angle = {chain.joint_names[i] for i, a in enumerate(paper.is_angle) if a}
     for parent in range(model.njoints):
         legs = [model.names[j] for j in range(1, model.njoints) if model.parents[j] == parent]
@@ -204,7 +203,7 @@ def run(
         except ExochainError as exc:
             sync_error = str(exc)
     exo = None
-    if coords == "paper" and spec(chain).pairs:
+    if coords == "paper" and chain.exoskeleton.pairs:
         exo = comfort(chain, traj, actuators=actuators, method=method)
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)

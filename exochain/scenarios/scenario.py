@@ -34,6 +34,7 @@ from exochain.chain import Chain
 from exochain.errors import ExochainError, ScenarioError
 from exochain.models import anthropometry
 from exochain.scenarios._toml import TomlReader
+from exochain.simulation import INTEGRATORS
 from exochain.simulation.trajectory import Trajectory
 
 # The paper coordinates of each builtin model, and the paper's symbol of each force entry
@@ -67,7 +68,6 @@ PRESETS = {
     "distributed": anthropometry.distributed_preset,
     "equivalent": anthropometry.equivalent_preset,
 }
-INTEGRATORS = ("semi-implicit", "implicit-damping", "rk4", "reference")
 _KEYS = {
     "figure": {"label", "title"},
     "model": {"name", "preset", "mass", "height", "sex", "overrides"},

@@ -1,17 +1,21 @@
 """A chain with its bound forces: joint-space generalized forces and accelerations of a batch.
 
-The integrators only ever see this: ``accelerations(t, q, v)`` for states of shape (B, n).
+The integrators only ever see this: ``accelerations(t, q, v)`` for states of shape (B, n). The
+system asks each force what it is (its stored energy, its damping matrix, its elementwise law)
+and never its type.
 """
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
 from exochain.chain import Chain
-from exochain.forces import Force, Relay, Spring, Strap, model_forces
+from exochain.forces import Force, RelayLaw, model_forces
 
 # Acceleration of a batch: (q, v, tau) of shape (B, n) -> (B, n).
 AccelerationFn = Callable[[np.ndarray, np.ndarray, np.ndarray], np.ndarray]
@@ -64,6 +68,21 @@ def parallel_aba(chain: Chain, batch: int, threads: int) -> ParallelAba:
     return ParallelAba(chain, batch, threads)
 
 
+@dataclass(frozen=True, eq=False)
+class HardRelay:
+    """A force that is ``gains * sign(v)``, whose sign at ``v = 0`` the integrators resolve.
+
+    Attributes:
+        index: Its position in `System.forces`.
+        coords: ``"joint"`` or ``"paper"``.
+        gains: (B, n) the relay gains.
+    """
+
+    index: int
+    coords: str
+    gains: np.ndarray
+
+
 class System:
     """The forces of a simulation bound to a chain, mapped to joint space.
 
@@ -88,14 +107,38 @@ class System:
         every = [*(model_forces(chain) if include_model else []), *forces]
         self.forces = [force.bind(chain, batch) for force in every]
         self.T = chain.paper.T if any(f.coords == "paper" for f in self.forces) else None
-        self.relays = [f for f in self.forces if isinstance(f, Relay)]
-        self.springs = [f for f in self.forces if isinstance(f, Spring)]
-        self.straps = [f for f in self.forces if isinstance(f, Strap)]
         self.aba = aba
+        self.hard_relays = self._hard_relays()
 
-    def _paper(self, values: np.ndarray) -> np.ndarray:
+    def _hard_relays(self) -> list[HardRelay]:
+        hard = []
+        for index, force in enumerate(self.forces):
+            law = force.elementwise()
+            if isinstance(law, RelayLaw) and law.smoothing is None:
+                hard.append(HardRelay(index, force.coords, law.gains))
+        return hard
+
+    def member(self, index: int) -> System:
+        """Return the system of batch member ``index`` alone, on Pinocchio's single ABA."""
+        single = copy.copy(self)
+        single.forces = [force.member(index) for force in self.forces]
+        single.aba = SingleAba(self.chain)
+        single.hard_relays = single._hard_relays()
+        return single
+
+    def to_paper(self, values: np.ndarray) -> np.ndarray:
+        """Map joint values (..., n) to paper values (the system has a paper force)."""
         assert self.T is not None
         return values @ self.T.T
+
+    def own(self, force_coords: str, values: np.ndarray) -> np.ndarray:
+        """Return joint ``values`` (B, n) in the coordinates ``force_coords`` of a force."""
+        return values if force_coords == "joint" else self.to_paper(values)
+
+    def _to_joint(self, joint: np.ndarray, paper: np.ndarray) -> np.ndarray:
+        if self.T is not None:
+            joint += paper @ self.T  # Q = T^T Q_paper, row-wise
+        return joint
 
     def generalized_force(
         self,
@@ -110,36 +153,31 @@ class System:
 
         Args:
             t: Time, s.
-            q: (B, n) joint coordinates.
-            v: (B, n) joint velocities.
+            q: (B, nq) joint configurations (the forces see their angles, (B, nv)).
+            v: (B, nv) joint velocities.
             implicit_damping: Leave the linear dampers out (the integrator takes them).
-            relay_signs: The switch values of the hard relays, in `relays` order, instead of
-                ``sign(v)`` (zero velocities resolved, or held fixed between relay switches).
+            relay_signs: The switch values of the hard relays, in `hard_relays` order, instead
+                of ``sign(v)`` (zero velocities resolved, or held fixed between relay switches).
         """
+        q = self.chain.angles(q)
         tau = np.zeros_like(v)
         paper_tau = np.zeros_like(v)
-        p, pv = (self._paper(q), self._paper(v)) if self.T is not None else (q, v)
-        signs = iter(relay_signs) if relay_signs is not None else None
-        for force in self.forces:
-            if implicit_damping and force.is_linear_damping:
+        p, pv = (self.to_paper(q), self.to_paper(v)) if self.T is not None else (q, v)
+        fixed = {}
+        if relay_signs is not None:
+            fixed = {
+                r.index: r.gains * s for r, s in zip(self.hard_relays, relay_signs, strict=True)
+            }
+        for index, force in enumerate(self.forces):
+            if implicit_damping and force.damping_matrix() is not None:
                 continue
             own_q, own_v = (q, v) if force.coords == "joint" else (p, pv)
-            if signs is not None and isinstance(force, Relay) and force.smoothing is None:
-                value = force.gains * next(signs)
-            else:
-                value = force(t, own_q, own_v)
+            value = fixed[index] if index in fixed else force(t, own_q, own_v)
             if force.coords == "joint":
                 tau += value
             else:
                 paper_tau += value
-        if self.T is not None:
-            tau += paper_tau @ self.T  # Q = T^T Q_paper, row-wise
-        return tau
-
-    @property
-    def hard_relays(self) -> list[Relay]:
-        """The relays without smoothing, whose sign at zero velocity needs resolving."""
-        return [r for r in self.relays if r.smoothing is None]
+        return self._to_joint(tau, paper_tau)
 
     def resolved_signs(
         self, v: np.ndarray, a: np.ndarray, *, always: bool = False
@@ -153,10 +191,8 @@ class System:
         signs = []
         any_at_rest = False
         for relay in self.hard_relays:
-            own_v = v if relay.coords == "joint" else self._paper(v)
-            own_a = a if relay.coords == "joint" else self._paper(a)
-            at_rest = relay.at_rest(own_v)
-            any_at_rest |= at_rest is not None
+            own_v, own_a = self.own(relay.coords, v), self.own(relay.coords, a)
+            any_at_rest |= bool(np.any((own_v == 0.0) & (relay.gains != 0.0)))
             signs.append(np.where(own_v != 0.0, np.sign(own_v), np.sign(own_a)))
         return signs if (any_at_rest or always) else None
 
@@ -172,7 +208,7 @@ class System:
         """Return the accelerations and the generalized forces, each (B, n).
 
         A relay coordinate at exactly zero velocity pushes in the direction of the
-        acceleration the rest of the system gives it (see `Relay`).
+        acceleration the rest of the system gives it (see `exochain.forces.Relay`).
         """
         tau = self.generalized_force(
             t, q, v, implicit_damping=implicit_damping, relay_signs=relay_signs
@@ -187,50 +223,41 @@ class System:
                 a = self.aba(q, v, tau)
         return a, tau
 
-    def spring_force(self, t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
-        """Return the joint-space force (B, n) of the springs alone (the conservative part).
+    def conservative_force(self, q: np.ndarray) -> np.ndarray:
+        """Return the joint-space force (B, n) of the stored energies (springs, strap springs).
 
-        Springs and the spring part of straps: the part whose energy `spring_energy` counts.
+        The part of the force whose energy `potential` counts; q (B, nq).
         """
+        q = self.chain.angles(q)
         tau = np.zeros_like(q)
-        for spring in self.springs:
-            if spring.coords == "joint":
-                tau += spring(t, q, v)
+        paper_tau = np.zeros_like(q)
+        for force in self.forces:
+            if force.coords == "joint":
+                tau += force.conservative(q)
             else:
-                assert self.T is not None
-                tau += spring(t, self._paper(q), self._paper(v)) @ self.T
-        for strap in self.straps:
-            assert self.T is not None
-            p = self._paper(q)
-            tau += strap(t, p, np.zeros_like(p)) @ self.T  # at rest: the spring part alone
-        return tau
+                paper_tau += force.conservative(self.to_paper(q))
+        return self._to_joint(tau, paper_tau)
 
     def damping_matrix(self) -> np.ndarray:
         """Return the joint-space matrix D (B, n, n) of the linear dampers: their force is -D v."""
         n = self.chain.nv
-        batch = None
-        D = None
+        D = np.zeros((1, n, n))
         for force in self.forces:
-            if not force.is_linear_damping:
+            own = force.damping_matrix()
+            if own is None:
                 continue
-            k = force.coefficients  # type: ignore[attr-defined]
-            batch = k.shape[0]
-            diag = np.einsum("bi,ij->bij", k, np.eye(n))
             if force.coords == "paper":
                 assert self.T is not None
-                diag = self.T.T @ diag @ self.T
-            D = diag if D is None else D + diag
-        if D is None:
-            return np.zeros((batch or 1, n, n))
+                own = self.T.T @ own @ self.T
+            D = D + own
         return D
 
-    def spring_energy(self, q: np.ndarray) -> np.ndarray:
-        """Return the energy stored in springs and straps for q (B, n_t, n): (B, n_t), J."""
-        energy = np.zeros(q.shape[:2])
-        for spring in self.springs:
-            own = q if spring.coords == "joint" else self._paper(q)
-            stiffness, rest = spring.stiffness[:, None, :], spring.rest[:, None, :]
-            energy += 0.5 * np.sum(stiffness * (own - rest) ** 2, axis=-1)
-        for strap in self.straps:
-            energy += strap.potential(self._paper(q))
+    def potential(self, q: np.ndarray) -> np.ndarray:
+        """Return the energy the forces store for q (B, n_t, nq): (B, n_t), J (gravity not in)."""
+        energy = np.zeros(q.shape[:-1])
+        if not self.forces:
+            return energy
+        q = self.chain.angles(q)
+        for force in self.forces:
+            energy += force.potential(self.own(force.coords, q))
         return energy

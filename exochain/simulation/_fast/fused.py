@@ -1,8 +1,9 @@
 """The generalized force of a `System` as generated straight-line code (the fast path's core).
 
 `System.generalized_force` loops over `Force` objects and allocates arrays at every call. For
-`Relay`, `ViscousDamping` and `Spring`, on joint or paper coordinates, `FusedForces` writes the
-same elementwise operations as lines of Python over named, preallocated arrays:
+forces whose `Force.elementwise` law is a `LinearDamping`, a `LinearSpring` or a `RelayLaw`, on
+joint or paper coordinates, `FusedForces` writes the same elementwise operations as lines of
+Python over named, preallocated arrays:
 
 - ``tau`` is summed term by term in the order of ``System.forces``; paper-coordinate terms are
   summed apart and mapped by ``T^T`` at the end, with the matrix products the general path uses
@@ -21,14 +22,15 @@ of ``0.0 +`` it, so a zero may carry the other sign.
 
 from __future__ import annotations
 
-import copy
 import functools
 import types
 from collections.abc import Callable
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-from exochain.forces import Force, Relay, Spring, ViscousDamping
+from exochain.forces import LinearDamping, LinearSpring, RelayLaw
+from exochain.forces.base import ElementwiseLaw
 from exochain.simulation.system import System
 
 try:  # the ufunc behind np.clip (numpy >= 2): one call where its wrapper costs a few
@@ -37,7 +39,24 @@ except ImportError:  # pragma: no cover - older numpy: maximum, then minimum (th
     _clip = None
 
 
-FUSED = (Relay, ViscousDamping, Spring)  # exact types: a subclass may change __call__
+@dataclass(frozen=True, eq=False)
+class Term:
+    """One fused force: its coordinates and its elementwise law."""
+
+    coords: str
+    law: ElementwiseLaw
+
+
+def terms(system: System) -> list[Term] | None:
+    """Return the system's forces as fusable terms, or None if one of them is not."""
+    found = []
+    for force in system.forces:
+        law = force.elementwise()
+        if law is None:
+            return None
+        found.append(Term(force.coords, law))
+    return found
+
 
 # Functions the generated code calls; ufuncs take their output as the last positional argument.
 _FUNCTIONS = {
@@ -72,6 +91,8 @@ class FusedForces:
     """
 
     def __init__(self, system: System, shape: tuple[int, ...]) -> None:
+        fused = terms(system)
+        assert fused is not None, "the system has forces that cannot be fused"
         self.names: dict[str, object] = dict(_FUNCTIONS)
         self.shape = shape
         self.single = len(shape) == 1
@@ -80,7 +101,7 @@ class FusedForces:
         self.plain: list[str] = []
         self.resolved: list[str] = []
         self._rest: list[str] = []
-        self._emit(system)
+        self._emit(system, fused)
         self.rest = " or ".join(self._rest) if self._rest else None
 
     def _name(self, value: object, prefix: str) -> str:
@@ -114,8 +135,7 @@ class FusedForces:
         out = f"{source}_paper"
         return [f"{out} = {source} @ TT"], out
 
-    def _emit(self, system: System) -> None:
-        forces = system.forces
+    def _emit(self, system: System, forces: list[Term]) -> None:
         if system.T is None or self.identity:
             forces = _flattened(forces) or forces
         if system.T is not None:
@@ -124,15 +144,15 @@ class FusedForces:
         paper = [f for f in forces if f.coords == "paper"]
         p, pv, pa = "q", "v", "a"
         common: list[str] = []
-        if any(isinstance(f, Spring) for f in paper):
+        if any(isinstance(f.law, LinearSpring) for f in paper):
             lines, p = self._to_paper("q")
             common += lines
-        if any(not isinstance(f, Spring) for f in paper):
+        if any(not isinstance(f.law, LinearSpring) for f in paper):
             lines, pv = self._to_paper("v")
             common += lines
         self.plain += common
         self.resolved += common
-        if any(isinstance(f, Relay) and f.smoothing is None for f in paper):
+        if any(_hard(f.law) for f in paper):
             lines, pa = self._to_paper("a")
             self.resolved += lines
         own = {"joint": ("q", "v", "a"), "paper": (p, pv, pa)}
@@ -140,13 +160,13 @@ class FusedForces:
         started = {"joint": False, "paper": False}
         for force in forces:
             target, first = accumulator[force.coords], not started[force.coords]
-            hard = isinstance(force, Relay) and force.smoothing is None
-            out = target if first and not hard else self._buffer()
+            law = force.law
+            out = target if first and not _hard(law) else self._buffer()
             own_q, own_v, own_a = own[force.coords]
-            if isinstance(force, Relay) and hard:
-                self._hard_relay(force, own_v, own_a, out)
+            if isinstance(law, RelayLaw) and _hard(law):
+                self._hard_relay(law, own_v, own_a, out)
             else:
-                lines = self._term(force, own_q, own_v, out)
+                lines = self._term(law, own_q, own_v, out)
                 self.plain += lines
                 self.resolved += lines
             if out != target:
@@ -158,7 +178,7 @@ class FusedForces:
         self.plain += tail
         self.resolved += tail
 
-    def _hard_relay(self, relay: Relay, v: str, a: str, out: str) -> None:
+    def _hard_relay(self, relay: RelayLaw, v: str, a: str, out: str) -> None:
         gains = self._param(relay.gains)
         # G sign(v) is zero exactly where a driven coordinate rests (the states are finite).
         driven = int(np.count_nonzero(relay.gains[:1] if self.single else relay.gains))
@@ -173,17 +193,16 @@ class FusedForces:
             f"mul({gains}, {out}, {out})",
         ]
 
-    def _term(self, force: Force, q: str, v: str, out: str) -> list[str]:
+    def _term(self, force: ElementwiseLaw, q: str, v: str, out: str) -> list[str]:
         """Lines writing a damper, a spring or a smooth relay into ``out``."""
-        if isinstance(force, ViscousDamping):
+        if isinstance(force, LinearDamping):
             return [f"mul({self._param(-force.coefficients)}, {v}, {out})"]
-        if isinstance(force, Spring):
+        if isinstance(force, LinearSpring):
             stiffness = self._param(-force.stiffness)
             if not np.any(force.rest):  # q - 0.0 is q
                 return [f"mul({stiffness}, {q}, {out})"]
             rest = self._param(force.rest)
             return [f"sub({q}, {rest}, {out})", f"mul({stiffness}, {out}, {out})"]
-        assert isinstance(force, Relay)
         lines = [f"div({v}, {self._full(force.eps)}, {out})"]
         if force.smoothing == "tanh":
             lines.append(f"tanh({out}, {out})")
@@ -209,20 +228,23 @@ class FusedForces:
         return [f"dot({total}, T, {product})", f"add(tau, {product}, tau)"]
 
 
-def _support(force: Force) -> np.ndarray:
-    """The coordinates where ``force`` can be nonzero (for some member, at a finite state)."""
-    if isinstance(force, ViscousDamping):
-        values = force.coefficients
-    elif isinstance(force, Spring):
-        values = force.stiffness
+def _hard(law: ElementwiseLaw) -> bool:
+    return isinstance(law, RelayLaw) and law.smoothing is None
+
+
+def _support(law: ElementwiseLaw) -> np.ndarray:
+    """The coordinates where the law can be nonzero (for some member, at a finite state)."""
+    if isinstance(law, LinearDamping):
+        values = law.coefficients
+    elif isinstance(law, LinearSpring):
+        values = law.stiffness
     else:
-        assert isinstance(force, Relay)
-        values = force.gains
+        values = law.gains
     return np.any(values != 0.0, axis=0)
 
 
-def _flattened(forces: list[Force]) -> list[Force] | None:
-    """The forces as joint-coordinate terms of one sum in a free order, or None.
+def _flattened(forces: list[Term]) -> list[Term] | None:
+    """The terms as joint-coordinate terms of one sum in a free order, or None.
 
     For chains whose paper coordinates are the joint coordinates (``T = I``) and where no
     coordinate has more than two terms that can be nonzero: a sum of at most two nonzero
@@ -230,30 +252,29 @@ def _flattened(forces: list[Force]) -> list[Force] | None:
     joint and paper sums may be one, and dampers (springs at rest 0) with disjoint supports one
     term, their coefficients added (exactly: one of the two is zero).
     """
-    supports = [_support(force) for force in forces]
+    supports = [_support(force.law) for force in forces]
     if not forces or np.sum(supports, axis=0).max() > 2:
         return None
-    flat: list[Force] = []
+    flat: list[Term] = []
     for force in forces:
-        term = copy.copy(force)
-        term.coords = "joint"
-        if isinstance(term, ViscousDamping | Spring) and _merge_into(flat, term):
-            continue
-        flat.append(term)
+        if not _merge_into(flat, force.law):
+            flat.append(Term("joint", force.law))
     return flat
 
 
-def _merge_into(flat: list[Force], term: Force) -> bool:
-    """Add damper or spring ``term`` to a like term of ``flat`` with a disjoint support."""
-    for other in flat:
-        if type(other) is not type(term) or np.any(_support(other) & _support(term)):
+def _merge_into(flat: list[Term], law: ElementwiseLaw) -> bool:
+    """Add damper or spring ``law`` to a like term of ``flat`` with a disjoint support."""
+    for k, other in enumerate(flat):
+        if type(other.law) is not type(law) or np.any(_support(other.law) & _support(law)):
             continue
-        if isinstance(other, ViscousDamping) and isinstance(term, ViscousDamping):
-            other.coefficients = other.coefficients + term.coefficients
+        if isinstance(other.law, LinearDamping) and isinstance(law, LinearDamping):
+            merged = other.law.coefficients + law.coefficients
+            flat[k] = Term("joint", replace(other.law, coefficients=merged))
             return True
-        if isinstance(other, Spring) and isinstance(term, Spring):
-            if not (np.any(other.rest) or np.any(term.rest)):
-                other.stiffness = other.stiffness + term.stiffness
+        if isinstance(other.law, LinearSpring) and isinstance(law, LinearSpring):
+            if not (np.any(other.law.rest) or np.any(law.rest)):
+                merged = other.law.stiffness + law.stiffness
+                flat[k] = Term("joint", replace(other.law, stiffness=merged))
                 return True
     return False
 

@@ -1,10 +1,10 @@
 """The fast path of the semi-implicit Euler loop: fused forces, preallocated arrays, lean checks.
 
-For a `System` whose forces `fused` can write as straight-line code (`Relay`,
-`ViscousDamping`, `Spring`), `FastStepper` generates the whole step as one Python function
-around that code and runs the loop:
+For a `System` whose forces all have an elementwise law (`Force.elementwise`: dampers, springs,
+relays) that `fused` writes as straight-line code, `FastStepper` generates the whole step as
+one Python function around that code and runs the loop:
 
-- the integration is ``v += dt a``, ``q += dt v`` as in `semi_implicit_euler`, into
+- the integration is ``v += dt a``, ``q += dt v`` as in `SemiImplicitEuler.step`, into
   preallocated arrays; ABA is ``pin.aba`` on the states themselves, or ``pin.abaInParallel``
   on (n, B) views of a batch;
 - a single run steps straight into the trajectory arrays (a block of rows with
@@ -14,26 +14,21 @@ around that code and runs the loop:
   general loop does, and stages its records time-major (`_Stage`).
 
 The results are those of the general loop (``tests/test_fast_path.py``; a zero may carry the
-other sign, see `fused`). Anything else (`UserForce`, subclasses, other forces,
+other sign, see `fused`). Anything else (`UserForce`, `Strap`, subclasses that change a law,
 ``nq != nv``, another integrator or ABA) takes the general loop.
 """
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 import pinocchio as pin
 
 from exochain.errors import SimulationDiverged
-from exochain.simulation._fast.fused import FUSED, FusedForces, compile_function, indent
+from exochain.simulation._fast.fused import FusedForces, compile_function, indent, terms
+from exochain.simulation.guard import Guard
 from exochain.simulation.system import ParallelAba, SingleAba, System
 
-if TYPE_CHECKING:
-    from exochain.simulation.api import _Guard
-
 BLOCK = 256  # steps of a single run between two divergence checks
-ENABLED = True  # False sends every run through the general loop (the benchmarks time both)
 
 
 def supports(system: System) -> bool:
@@ -41,7 +36,7 @@ def supports(system: System) -> bool:
     return (
         system.chain.nq == system.chain.nv
         and isinstance(system.aba, SingleAba | ParallelAba)
-        and all(type(force) in FUSED for force in system.forces)
+        and terms(system) is not None
     )
 
 
@@ -92,14 +87,14 @@ def _batch_source(forces: FusedForces) -> str:
     )
 
 
-class _Limits:
+class Limits:
     """A cheap test that all rows of ``q`` are finite and inside the joint limits.
 
     False means: look closer with the exact test. A first bad state always has a bad ``q``:
     with the previous ``q`` finite, a non-finite ``v`` makes ``q + dt v`` non-finite.
     """
 
-    def __init__(self, guard: _Guard, rows: int) -> None:
+    def __init__(self, guard: Guard, rows: int) -> None:
         self.lower = np.ascontiguousarray(np.broadcast_to(guard.lower, (rows, guard.lower.size)))
         self.upper = np.ascontiguousarray(np.broadcast_to(guard.upper, self.lower.shape))
         self.finite = bool(np.isfinite(guard.lower).all() and np.isfinite(guard.upper).all())
@@ -154,7 +149,7 @@ class FastStepper:
         *,
         steps: int,
         record_every: int,
-        guard: _Guard,
+        guard: Guard,
         out: tuple[np.ndarray, np.ndarray, np.ndarray],
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Run ``steps`` steps from (B, n) states, recording into Q, V, TAU (B, records, n).
@@ -173,7 +168,7 @@ class FastStepper:
         *,
         steps: int,
         every: int,
-        guard: _Guard,
+        guard: Guard,
         out: tuple[np.ndarray, np.ndarray, np.ndarray],
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         Q, V, TAU = (array[0] for array in out)  # (records, n)
@@ -183,7 +178,7 @@ class FastStepper:
         else:  # a block's states, row 0 the one it starts from
             states_q, states_v, taus = np.empty((3, BLOCK + 1, n))
         states_q[0], states_v[0] = q[0], v[0]
-        limits = _Limits(guard, BLOCK)
+        limits = Limits(guard, BLOCK)
         start = 0
         # Past a divergence a block runs on with non-finite numbers until its check raises.
         with np.errstate(all="ignore"):
@@ -208,14 +203,14 @@ class FastStepper:
         last = steps if every == 1 else 0
         return states_q[last][None].copy(), states_v[last][None].copy(), np.full(1, Q.shape[0])
 
-    def _raise_first(self, guard: _Guard, q: np.ndarray, v: np.ndarray, start: int) -> None:
+    def _raise_first(self, guard: Guard, q: np.ndarray, v: np.ndarray, start: int) -> None:
         """Raise `SimulationDiverged` for the first bad state of a block, as the loop would."""
         bad = guard.diverged(q, v)
         if not bad.any():  # the cheap test's false alarm (an overflowing sum)
             return
         k = int(np.flatnonzero(bad)[0])
         t = (start + k) * self.dt  # the step that led to state k started at t
-        raise SimulationDiverged(guard._message(t + self.dt, q[k], v[k]))
+        raise SimulationDiverged(guard.message(t + self.dt, q[k], v[k]))
 
     def _run_batch(
         self,
@@ -224,7 +219,7 @@ class FastStepper:
         *,
         steps: int,
         every: int,
-        guard: _Guard,
+        guard: Guard,
         out: tuple[np.ndarray, np.ndarray, np.ndarray],
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         records = out[0].shape[1]
@@ -232,7 +227,7 @@ class FastStepper:
         current = (np.array(q, order="C"), np.array(v, order="C"))
         upcoming = (np.empty_like(current[0]), np.empty_like(current[1]))
         tau = np.empty_like(current[1])
-        limits = _Limits(guard, q.shape[0])
+        limits = Limits(guard, q.shape[0])
         stage = _Stage(out)
         dead_from = np.full(q.shape[0], records)  # first record index of a diverged member
         safe_q = np.array(q)

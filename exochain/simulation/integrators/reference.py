@@ -14,8 +14,10 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from exochain.errors import SimulationDiverged
-from exochain.forces import Relay
-from exochain.simulation.system import System
+from exochain.simulation.guard import Guard
+from exochain.simulation.integrators.base import Integrator, Records
+from exochain.simulation.options import SimulationOptions
+from exochain.simulation.system import HardRelay, System
 
 # Zero-length segments in a row after which the integrator gives up (relays that chatter).
 _STUCK = 20
@@ -37,7 +39,7 @@ def _segment_signs(
     relays = system.hard_relays
     signs = []
     for k, relay in enumerate(relays):
-        sign = np.sign(v if relay.coords == "joint" else system._paper(v))
+        sign = np.sign(system.own(relay.coords, v))
         for kk, i in at_zero:
             if kk == k:
                 sign[0, i] = 0.0
@@ -54,7 +56,7 @@ def _segment_signs(
         for (k, i), s in zip(resting, pattern, strict=True):
             signs[k][0, i] = s
         a = system.aba(q, v, system.generalized_force(t, q, v, relay_signs=signs))
-        own = [a if r.coords == "joint" else system._paper(a) for r in relays]
+        own = [system.own(r.coords, a) for r in relays]
         return [float(own[k][0, i]) for k, i in resting]
 
     # The limit of a smoothed relay, and of the fixed-step integrators as dt -> 0: start from
@@ -80,11 +82,13 @@ def integrate_reference(
     *,
     rtol: float,
     atol: float,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Integrate one trajectory and return q, v, work at ``times``, each (n_t, n) / (n_t,).
+    out: np.ndarray,
+) -> str | None:
+    """Integrate one trajectory into ``out`` (n_t, 2 n + 1): q, v and the work at ``times``.
 
-    Raises:
-        SimulationDiverged: scipy fails (the state blows up) before ``times[-1]``.
+    Returns:
+        None, or why the integration stopped early (scipy failed: the state blew up; the
+        relays chatter); the rows of ``out`` past the last time reached are then NaN.
     """
     n = q0.size
     hard = system.hard_relays
@@ -94,7 +98,7 @@ def integrate_reference(
             q, v = y[None, :n], y[None, n : 2 * n]
             tau = system.generalized_force(t, q, v, relay_signs=signs)
             a = system.aba(q, v, tau)[0]
-            power = float((tau[0] - system.spring_force(t, q, v)[0]) @ v[0])
+            power = float((tau[0] - system.conservative_force(q)[0]) @ v[0])
             return np.concatenate([v[0], a, [power]])
 
         return rhs
@@ -107,10 +111,8 @@ def integrate_reference(
         for k, (relay, sign) in enumerate(zip(hard, signs, strict=True)):
             for i in (int(j) for j in np.flatnonzero(relay.gains[0])):
 
-                def event(t: float, y: np.ndarray, i: int = i, relay: Relay = relay) -> float:
-                    v = y[None, n : 2 * n]
-                    own = v if relay.coords == "joint" else system._paper(v)
-                    return float(own[0, i])
+                def event(t: float, y: np.ndarray, i: int = i, relay: HardRelay = relay) -> float:
+                    return float(system.own(relay.coords, y[None, n : 2 * n])[0, i])
 
                 event.terminal = True  # type: ignore[attr-defined]
                 # Moving with sign s, the next switch is a crossing in the direction -s.
@@ -121,7 +123,7 @@ def integrate_reference(
 
     y = np.concatenate([q0, v0, [0.0]])
     t = float(times[0])
-    out = np.empty((times.size, 2 * n + 1))
+    out[:] = np.nan
     out[0] = y
     done = 1
     at_zero: set[tuple[int, int]] = set()
@@ -141,7 +143,7 @@ def integrate_reference(
             atol=atol,
         )
         if solution.status == -1:
-            raise SimulationDiverged(
+            return (
                 f"reference integrator failed after t={t:.6g} s: {solution.message}; "
                 "try a tighter tolerance or check the forces"
             )
@@ -155,7 +157,7 @@ def integrate_reference(
             t_event = float(solution.t_events[hits[0]][0])
             stuck = stuck + 1 if t_event == t else 0
             if stuck > _STUCK:
-                raise SimulationDiverged(
+                return (
                     f"reference integrator stuck at t={t:.6g} s: the relays switch without "
                     "moving (chattering); use a smoothed Relay or a fixed-step integrator"
                 )
@@ -164,4 +166,52 @@ def integrate_reference(
             at_zero = {keys[j] for j in hits}
         else:
             break
-    return out[:, :n], out[:, n : 2 * n], out[:, 2 * n]
+    return None
+
+
+class ReferenceIntegrator(Integrator):
+    """scipy's DOP853 with a terminal event at every relay switch (see the module docstring).
+
+    A batch runs member by member, each on its own forces' parameters.
+    """
+
+    name = "reference"
+    order = 8
+    locates_events = True
+    integrates_work = True
+    vector_space_only = True
+
+    def run(
+        self,
+        system: System,
+        q: np.ndarray,
+        v: np.ndarray,
+        *,
+        options: SimulationOptions,
+        guard: Guard,
+        records: Records,
+    ) -> str:
+        """Integrate each member to its records; the forces at the records afterwards."""
+        assert records.work is not None
+        n, times = q.shape[1], records.t
+        out = np.empty((times.size, 2 * n + 1))
+        for b in range(q.shape[0]):
+            failure = integrate_reference(
+                system.member(b), q[b], v[b], times, rtol=options.rtol, atol=options.atol, out=out
+            )
+            records.q[b], records.v[b], records.work[b] = out[:, :n], out[:, n : 2 * n], out[:, -1]
+            bad = guard.diverged(records.q[b], records.v[b])
+            if failure is None and not bad.any():
+                continue
+            first = int(np.argmax(bad)) if bad.any() else times.size
+            if guard.raise_:
+                if failure is not None:
+                    raise SimulationDiverged(failure)
+                raise SimulationDiverged(
+                    guard.message(float(times[first]), records.q[b, first], records.v[b, first])
+                )
+            records.diverged_from[b] = first
+        for r in range(times.size):
+            state = np.nan_to_num(records.q[:, r]), np.nan_to_num(records.v[:, r])
+            records.tau[:, r] = system.accelerations(float(times[r]), *state)[1]
+        return "events"
