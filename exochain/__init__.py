@@ -25,7 +25,7 @@ from exochain.forces import (
     ViscousDamping,
     model_forces,
 )
-from exochain.models._resources import BUILTIN_MODELS, example_robot_data_robots
+from exochain.models import BUILTIN_MODELS, example_robot_data_robots
 from exochain.models.loading import load_model
 from exochain.scenarios.scenario import (
     Scenario,

@@ -55,7 +55,9 @@ def paper_coordinates(
     """Build the paper-coordinate map of a planar chain.
 
     Args:
-        model: A Pinocchio model whose joints all have one DOF with ``nq == nv``.
+        model: A Pinocchio model whose joints all have one DOF: revolute, prismatic or
+            continuous (whose angle, ``atan2(sin, cos)`` of its configuration, is its paper
+            coordinate's joint part).
         declared_names: Coordinate names by joint name (from the model file), others default to
             ``x``/``y`` for base translations and ``phi_<joint>`` for angles.
 
@@ -63,11 +65,6 @@ def paper_coordinates(
         CoordinatesError: The chain is not planar in that sense; the message names the joint.
     """
     declared = declared_names or {}
-    if model.nq != model.nv:
-        raise CoordinatesError(
-            f"paper coordinates need one coordinate per DOF, but nq={model.nq} != nv={model.nv} "
-            "(continuous, spherical or free joints); accepted: revolute and prismatic joints"
-        )
     data = model.createData()
     q0 = pin.neutral(model)
     pin.computeJointJacobians(model, data, q0)
@@ -79,7 +76,8 @@ def paper_coordinates(
     for i, name in joints:
         if model.nvs[i] != 1:
             raise CoordinatesError(
-                f"joint {name!r} has {model.nvs[i]} DOF; accepted: one-DOF revolute/prismatic"
+                f"joint {name!r} has {model.nvs[i]} DOF; accepted: one-DOF revolute, prismatic "
+                "or continuous joints"
             )
     revolute = {
         i: jacobian[3:, model.idx_vs[i]]

@@ -95,12 +95,16 @@ class Force(abc.ABC):
         """
         chain.coordinate_names(self.coords)  # raises CoordinatesError for a non-planar chain
         bound = copy.copy(self)
-        bound._bind(chain, batch)
+        bound.prepare(chain, batch)
         return bound
 
     @abc.abstractmethod
-    def _bind(self, chain: Chain, batch: int) -> None:
-        """Broadcast the force's parameters for ``chain`` and ``batch``."""
+    def prepare(self, chain: Chain, batch: int) -> None:
+        """Set the parameters for ``chain`` and ``batch`` states (on the copy `bind` makes).
+
+        A subclass turns its inputs into (B, n) arrays here (see `per_coordinate`) and lists
+        those that may differ per batch member in `parameters`.
+        """
 
     def member(self, index: int) -> Force:
         """Return this bound force for batch member ``index`` alone (a batch of one)."""

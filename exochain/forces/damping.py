@@ -28,7 +28,8 @@ class ViscousDamping(Force):
         self.coefficients_input = coefficients
         self.coefficients: np.ndarray = UNBOUND
 
-    def _bind(self, chain: Chain, batch: int) -> None:
+    def prepare(self, chain: Chain, batch: int) -> None:
+        """Broadcast the coefficients to (B, n)."""
         self.coefficients = per_coordinate(
             self.coefficients_input, chain, self.coords, batch, what="damping coefficients"
         )

@@ -53,7 +53,8 @@ class Relay(Force):
         self.eps = float(eps)
         self.gains: np.ndarray = UNBOUND
 
-    def _bind(self, chain: Chain, batch: int) -> None:
+    def prepare(self, chain: Chain, batch: int) -> None:
+        """Broadcast the gains to (B, n)."""
         self.gains = per_coordinate(self.gains_input, chain, self.coords, batch, what="relay gains")
 
     def switch(self, v: np.ndarray) -> np.ndarray:

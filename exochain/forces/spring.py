@@ -35,7 +35,8 @@ class Spring(Force):
         self.stiffness: np.ndarray = UNBOUND
         self.rest: np.ndarray = UNBOUND
 
-    def _bind(self, chain: Chain, batch: int) -> None:
+    def prepare(self, chain: Chain, batch: int) -> None:
+        """Broadcast the stiffness and the rest values to (B, n)."""
         self.stiffness = per_coordinate(
             self.stiffness_input, chain, self.coords, batch, what="spring stiffness"
         )

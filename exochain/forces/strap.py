@@ -39,7 +39,8 @@ class Strap(Force):
         self.human = self.exo = np.zeros(0, dtype=int)
         self.stiffness = self.damping = np.zeros(0)
 
-    def _bind(self, chain: Chain, batch: int) -> None:
+    def prepare(self, chain: Chain, batch: int) -> None:
+        """Find the strapped coordinates of ``chain``."""
         names = chain.coordinate_names("paper")
         for human, exo, _, _ in self.pairs:
             for name in (human, exo):

@@ -35,7 +35,8 @@ class UserForce(Force):
         self.vectorized = vectorized
         self.n = 0
 
-    def _bind(self, chain: Chain, batch: int) -> None:
+    def prepare(self, chain: Chain, batch: int) -> None:
+        """Remember n for the shape check."""
         self.n = chain.nv
 
     def __call__(self, t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:

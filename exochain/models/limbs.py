@@ -35,7 +35,7 @@ from exochain.chain import Chain
 from exochain.errors import ModelError, ParameterError
 from exochain.models import _resources, _xacro
 from exochain.models.extensions import parse_extensions
-from exochain.models.loading import _check_builtin, _urdf_text, build_chain
+from exochain.models.loading import build_chain, check_parameters, urdf_text
 
 BASES = ("slider", "planar", "fixed")
 BASE_JOINTS = {"slider": ("base_x",), "planar": ("base_x", "base_y", "base_phi"), "fixed": ()}
@@ -115,8 +115,8 @@ def mount(
             raise ParameterError(
                 f"unknown parameter {name!r} for base {base!r}; accepted: {', '.join(accepted)}"
             )
-    _check_builtin(dict(base_params))
-    text, label, _ = _urdf_text(source, dict(urdf_args or {}))
+    check_parameters(dict(base_params))
+    text, label, _ = urdf_text(source, dict(urdf_args or {}))
     limb = _parse(text, label)
     robot = limb.get("name", "limb")
     joints = movable_joints(text)

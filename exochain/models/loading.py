@@ -81,7 +81,7 @@ def load_model(
     """
     if not (isinstance(g, int | float) and math.isfinite(g) and g >= 0):
         raise ParameterError(f"g={g!r}: accepted: a finite number >= 0 (m/s^2)")
-    text, label, used = _urdf_text(source, params)
+    text, label, used = urdf_text(source, params)
     return build_chain(text, source=label, params=used, g=g, package_dirs=package_dirs)
 
 
@@ -95,12 +95,13 @@ def builtin_path(name: str) -> Path:
     return _resources.urdf_dir() / f"{name}.urdf.xacro"
 
 
-def _urdf_text(source: str | Path, params: dict[str, object]) -> tuple[str, str, dict[str, str]]:
+def urdf_text(source: str | Path, params: dict[str, object]) -> tuple[str, str, dict[str, str]]:
+    """Return a model source's URDF text, its label and its parameters with their defaults."""
     if isinstance(source, str) and source.lstrip().startswith("<"):
         _no_params(params, "a URDF string")
         return source, "<string>", {}
     if isinstance(source, str) and source in _resources.BUILTIN_MODELS:
-        _check_builtin(params)
+        check_parameters(params)
         path = builtin_path(source)
         return _render(path, params), source, _with_defaults(path, params)
     path = Path(source)
@@ -130,7 +131,13 @@ def _no_params(params: dict[str, object], what: str) -> None:
         raise ParameterError(f"unknown parameter {name!r}: {what} takes none")
 
 
-def _check_builtin(params: dict[str, object]) -> None:
+def check_parameters(params: dict[str, object]) -> None:
+    """Check values of the builtin models' xacro arguments (and of the limb mount's base).
+
+    Raises:
+        ModelError: A mass, length, spring or damper out of its physical range.
+        ParameterError: A value that is not a number, or not one of a choice's options.
+    """
     for name, value in params.items():
         if name in _POSITIVE + _NON_NEGATIVE + _FRACTIONS:
             number = _number(name, value)

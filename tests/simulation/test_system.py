@@ -1,0 +1,74 @@
+"""The `System`: forces asked what they are, mapped to joint space, per member."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from exochain import Relay, Spring, ViscousDamping, load_model
+from exochain.simulation.system import System, parallel_aba, single_aba
+
+
+def _strapped_system(batch: int) -> System:
+    chain = load_model("exo_strapped", c_strap1=250.0, d_strap1=2.0, k1=0.3, c_x=500.0)
+    forces = [
+        ViscousDamping({"phi1": 0.4, "phi2_exo": 0.2}),
+        ViscousDamping({"knee_a": 0.1}, coords="joint"),
+        Spring({"phi3": 20.0}, rest={"phi3": 0.1}),
+    ]
+    aba = single_aba(chain) if batch == 1 else parallel_aba(chain, batch, 1)
+    return System(chain, forces, batch=batch, aba=aba)
+
+
+def test_the_damping_matrix_is_the_dampers_force(rng: np.random.Generator) -> None:
+    system = _strapped_system(1)
+    n = system.chain.nv
+    q, v = rng.uniform(-0.5, 0.5, (1, n)), rng.uniform(-1.0, 1.0, (1, n))
+    every = system.generalized_force(0.0, q, v)
+    without = system.generalized_force(0.0, q, v, implicit_damping=True)
+    D = system.damping_matrix()
+    assert D.shape == (1, n, n)
+    np.testing.assert_allclose(D[0], D[0].T, rtol=0, atol=1e-15)  # T^T diag(k) T is symmetric
+    np.testing.assert_allclose(every - without, -(D[0] @ v[0])[None], rtol=1e-12, atol=1e-14)
+
+
+def test_the_conservative_force_is_minus_the_gradient_of_the_potential(
+    rng: np.random.Generator,
+) -> None:
+    system = _strapped_system(1)
+    n = system.chain.nv
+    q = rng.uniform(-0.5, 0.5, (1, n))
+    force = system.conservative_force(q)
+    step = 1e-6
+    gradient = np.empty(n)
+    for i in range(n):
+        dq = np.zeros((1, n))
+        dq[0, i] = step
+        up, down = system.potential((q + dq)[:, None]), system.potential((q - dq)[:, None])
+        gradient[i] = (up - down)[0, 0] / (2 * step)
+    np.testing.assert_allclose(force[0], -gradient, rtol=1e-7, atol=1e-7)
+    assert system.potential(q[:, None]).shape == (1, 1)
+
+
+def test_a_member_is_the_batch_row(rng: np.random.Generator) -> None:
+    chain = load_model("model1", c_x=800.0)
+    B = 4
+    gains = np.column_stack([np.zeros(B), rng.uniform(0.5, 2.0, (B, 2))])
+    forces = [Relay(gains), Spring(rng.uniform(0.0, 200.0, (B, 3))), ViscousDamping([1, 2, 3])]
+    system = System(chain, forces, batch=B, aba=parallel_aba(chain, B, 1))
+    q, v = rng.uniform(-0.5, 0.5, (B, 3)), rng.uniform(-1.0, 1.0, (B, 3))
+    v[0, 1] = 0.0  # a relay at rest: resolved the same way in the batch and alone
+    a, tau = system.accelerations(0.0, q, v)
+    for b in range(B):
+        member = system.member(b)
+        assert member.hard_relays[0].gains.shape == (1, 3)
+        a_b, tau_b = member.accelerations(0.0, q[b : b + 1], v[b : b + 1])
+        np.testing.assert_allclose(tau_b[0], tau[b], rtol=0, atol=1e-14)
+        np.testing.assert_allclose(a_b[0], a[b], rtol=1e-12, atol=1e-12)
+
+
+def test_only_sign_relays_are_hard() -> None:
+    chain = load_model("model1")
+    forces = [Relay([0, 1, 1]), Relay([0, 1, 0], smoothing="tanh"), ViscousDamping([0, 1, 1])]
+    system = System(chain, forces, batch=1, aba=single_aba(chain))
+    assert [relay.index for relay in system.hard_relays] == [0]
+    assert system.hard_relays[0].coords == "paper"
