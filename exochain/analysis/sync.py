@@ -302,6 +302,37 @@ def _mode(
     return SyncMode.LOCKED
 
 
+def _check_options(
+    method: str,
+    *,
+    tolerance_deg: float,
+    min_locking: float,
+    decay_fraction: float,
+    sync_band_deg: float,
+) -> None:
+    if method not in METHODS:
+        raise ParameterError(f"method={method!r} is unknown; one of {', '.join(METHODS)} accepted")
+    for name, value, ok, accepted in (
+        ("tolerance_deg", tolerance_deg, 0 < tolerance_deg <= 90, "(0, 90]"),
+        ("min_locking", min_locking, 0 < min_locking <= 1, "(0, 1]"),
+        ("decay_fraction", decay_fraction, 0 <= decay_fraction < 1, "[0, 1)"),
+        ("sync_band_deg", sync_band_deg, 0 < sync_band_deg <= 180, "(0, 180]"),
+    ):
+        if not ok:
+            raise ParameterError(f"{name}={value!r} is out of range; {accepted} accepted")
+
+
+def _phase(
+    method: str, t: FloatArray, q: FloatArray, v: FloatArray | None, *, trim: float
+) -> FloatArray:
+    """The phase of one signal by ``method`` (the velocity serves the state phase only)."""
+    if method == "state":
+        return state_phase(t, q, v)
+    if method == "marker":
+        return marker_phase(t, q)
+    return hilbert_phase(t, q, trim=trim)
+
+
 def analyze(
     t: ArrayLike,
     q1: ArrayLike,
@@ -337,16 +368,13 @@ def analyze(
     Raises:
         ParameterError: Bad shapes or values, too short a record, an unknown method or option.
     """
-    if method not in METHODS:
-        raise ParameterError(f"method={method!r} is unknown; one of {', '.join(METHODS)} accepted")
-    for name, value, ok, accepted in (
-        ("tolerance_deg", tolerance_deg, 0 < tolerance_deg <= 90, "(0, 90]"),
-        ("min_locking", min_locking, 0 < min_locking <= 1, "(0, 1]"),
-        ("decay_fraction", decay_fraction, 0 <= decay_fraction < 1, "[0, 1)"),
-        ("sync_band_deg", sync_band_deg, 0 < sync_band_deg <= 180, "(0, 180]"),
-    ):
-        if not ok:
-            raise ParameterError(f"{name}={value!r} is out of range; {accepted} accepted")
+    _check_options(
+        method,
+        tolerance_deg=tolerance_deg,
+        min_locking=min_locking,
+        decay_fraction=decay_fraction,
+        sync_band_deg=sync_band_deg,
+    )
     t_arr, x1 = _signal(t, q1, "q1")
     x2 = _signal(t_arr, q2, "q2")[1]
     v1_arr = None if v1 is None else _signal(t_arr, v1, "v1")[1]
@@ -366,12 +394,9 @@ def analyze(
         # A link at rest has no phase (nor crossings, hence marker phases, late in the record).
         mode = SyncMode.DECAYED
     else:
-        if method == "state":
-            phases = [state_phase(t_arr, x1, v1_arr), state_phase(t_arr, x2, v2_arr)]
-        elif method == "marker":
-            phases = [marker_phase(t_arr, x) for x in (x1, x2)]
-        else:
-            phases = [hilbert_phase(t_arr, x, trim=trim) for x in (x1, x2)]
+        phases = [
+            _phase(method, t_arr, x, v, trim=trim) for x, v in ((x1, v1_arr), (x2, v2_arr))
+        ]
         dphi = phase_difference(*phases)
         selected = in_window & np.isfinite(dphi)
         if np.count_nonzero(selected) < 2:

@@ -74,6 +74,41 @@ def _segment_signs(
     return signs
 
 
+def _rhs(system: System, signs: list[np.ndarray]) -> Callable[[float, np.ndarray], np.ndarray]:
+    """The smooth right-hand side ``(q', v', W')`` of one segment, the relays' signs fixed."""
+    n = system.chain.nv
+
+    def rhs(t: float, y: np.ndarray) -> np.ndarray:
+        q, v = y[None, :n], y[None, n : 2 * n]
+        tau = system.generalized_force(t, q, v, relay_signs=signs)
+        a = system.aba(q, v, tau)[0]
+        power = float((tau[0] - system.conservative_force(q)[0]) @ v[0])
+        return np.concatenate([v[0], a, [power]])
+
+    return rhs
+
+
+def _events(
+    system: System, signs: list[np.ndarray]
+) -> tuple[list[Callable[..., float]], list[tuple[int, int]]]:
+    """Terminal events at the next zero of each driven coordinate's velocity, and their keys."""
+    n = system.chain.nv
+    events: list[Callable[..., float]] = []
+    keys = []
+    for k, (relay, sign) in enumerate(zip(system.hard_relays, signs, strict=True)):
+        for i in (int(j) for j in np.flatnonzero(relay.gains[0])):
+
+            def event(t: float, y: np.ndarray, i: int = i, relay: HardRelay = relay) -> float:
+                return float(system.own(relay.coords, y[None, n : 2 * n])[0, i])
+
+            event.terminal = True  # type: ignore[attr-defined]
+            # Moving with sign s, the next switch is a crossing in the direction -s.
+            event.direction = -float(sign[0, i])  # type: ignore[attr-defined]
+            events.append(event)
+            keys.append((k, i))
+    return events, keys
+
+
 def integrate_reference(
     system: System,
     q0: np.ndarray,
@@ -91,36 +126,6 @@ def integrate_reference(
         relays chatter); the rows of ``out`` past the last time reached are then NaN.
     """
     n = q0.size
-    hard = system.hard_relays
-
-    def rhs_factory(signs: list[np.ndarray]) -> Callable[[float, np.ndarray], np.ndarray]:
-        def rhs(t: float, y: np.ndarray) -> np.ndarray:
-            q, v = y[None, :n], y[None, n : 2 * n]
-            tau = system.generalized_force(t, q, v, relay_signs=signs)
-            a = system.aba(q, v, tau)[0]
-            power = float((tau[0] - system.conservative_force(q)[0]) @ v[0])
-            return np.concatenate([v[0], a, [power]])
-
-        return rhs
-
-    def events_for(
-        signs: list[np.ndarray],
-    ) -> tuple[list[Callable[..., float]], list[tuple[int, int]]]:
-        events: list[Callable[..., float]] = []
-        keys = []
-        for k, (relay, sign) in enumerate(zip(hard, signs, strict=True)):
-            for i in (int(j) for j in np.flatnonzero(relay.gains[0])):
-
-                def event(t: float, y: np.ndarray, i: int = i, relay: HardRelay = relay) -> float:
-                    return float(system.own(relay.coords, y[None, n : 2 * n])[0, i])
-
-                event.terminal = True  # type: ignore[attr-defined]
-                # Moving with sign s, the next switch is a crossing in the direction -s.
-                event.direction = -float(sign[0, i])  # type: ignore[attr-defined]
-                events.append(event)
-                keys.append((k, i))
-        return events, keys
-
     y = np.concatenate([q0, v0, [0.0]])
     t = float(times[0])
     out[:] = np.nan
@@ -131,9 +136,9 @@ def integrate_reference(
     while done < times.size:
         signs = _segment_signs(system, t, y, at_zero)
         t_eval = times[done:]
-        events, keys = events_for(signs)
+        events, keys = _events(system, signs)
         solution = solve_ivp(
-            rhs_factory(signs),
+            _rhs(system, signs),
             (t, float(times[-1])),
             y,
             method="DOP853",
