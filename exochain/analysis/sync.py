@@ -394,9 +394,7 @@ def analyze(
         # A link at rest has no phase (nor crossings, hence marker phases, late in the record).
         mode = SyncMode.DECAYED
     else:
-        phases = [
-            _phase(method, t_arr, x, v, trim=trim) for x, v in ((x1, v1_arr), (x2, v2_arr))
-        ]
+        phases = [_phase(method, t_arr, x, v, trim=trim) for x, v in ((x1, v1_arr), (x2, v2_arr))]
         dphi = phase_difference(*phases)
         selected = in_window & np.isfinite(dphi)
         if np.count_nonzero(selected) < 2:

@@ -18,7 +18,7 @@ from exochain.chain import Chain, check_coords
 from exochain.errors import ParameterError
 from exochain.forces import Force
 from exochain.simulation.guard import Guard
-from exochain.simulation.integrators import Integrator, Records, integrator_for
+from exochain.simulation.integrators import Integrator, Records, Run, integrator_for
 from exochain.simulation.options import SimulationOptions
 from exochain.simulation.system import System, parallel_aba, single_aba
 from exochain.simulation.trajectory import Trajectory
@@ -123,7 +123,7 @@ def run(
     records = Records.allocate(
         options, batch=q.shape[0], nq=chain.nq, nv=chain.nv, work=integrator.integrates_work
     )
-    path = integrator.run(system, q, v, options=options, guard=guard, records=records)
+    path = integrator.run(Run(system, options, guard, records), q, v)
     info = {
         "chain": chain.name,
         "source": chain.source,

@@ -8,7 +8,7 @@ scenarios and the CLI read the names from `INTEGRATORS`.
 from __future__ import annotations
 
 from exochain.errors import ParameterError
-from exochain.simulation.integrators.base import FixedStep, Integrator, Records
+from exochain.simulation.integrators.base import FixedStep, Integrator, Records, Run
 from exochain.simulation.integrators.implicit_damping import ImplicitDampingEuler
 from exochain.simulation.integrators.reference import ReferenceIntegrator
 from exochain.simulation.integrators.rk4 import RungeKutta4
@@ -40,6 +40,7 @@ __all__ = [
     "Integrator",
     "Records",
     "ReferenceIntegrator",
+    "Run",
     "RungeKutta4",
     "SemiImplicitEuler",
     "integrator_for",

@@ -71,6 +71,23 @@ class Records:
         return dead
 
 
+@dataclass(frozen=True, eq=False)
+class Run:
+    """What an integrator works on.
+
+    Attributes:
+        system: The chain and its bound forces.
+        options: The run's options.
+        guard: The divergence guard.
+        records: The arrays to fill.
+    """
+
+    system: System
+    options: SimulationOptions
+    guard: Guard
+    records: Records
+
+
 class Integrator(abc.ABC):
     """A way to integrate a `System`: one subclass per integrator, registered by `name`.
 
@@ -89,17 +106,8 @@ class Integrator(abc.ABC):
     vector_space_only: ClassVar[bool] = False
 
     @abc.abstractmethod
-    def run(
-        self,
-        system: System,
-        q: np.ndarray,
-        v: np.ndarray,
-        *,
-        options: SimulationOptions,
-        guard: Guard,
-        records: Records,
-    ) -> str:
-        """Integrate from (B, n) states, fill ``records``; return the name of the path that ran."""
+    def run(self, run: Run, q: np.ndarray, v: np.ndarray) -> str:
+        """Integrate from (B, nq), (B, nv) states, fill ``run.records``; return the path's name."""
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}()"
@@ -122,49 +130,25 @@ class FixedStep(Integrator):
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Advance (B, n) states by ``dt``; return q, v after it and the force before it."""
 
-    def run(
-        self,
-        system: System,
-        q: np.ndarray,
-        v: np.ndarray,
-        *,
-        options: SimulationOptions,
-        guard: Guard,
-        records: Records,
-    ) -> str:
+    def run(self, run: Run, q: np.ndarray, v: np.ndarray) -> str:
         """Step the run (`steps`), then record the final state when it falls on a record."""
-        q, v, path = self.steps(system, q, v, options=options, guard=guard, records=records)
+        q, v, path = self.steps(run, q, v)
+        options, records = run.options, run.records
         if options.steps % options.record_every == 0:
             records.q[:, -1], records.v[:, -1] = q, v
-            records.tau[:, -1] = system.accelerations(options.steps * options.dt, q, v)[1]
+            records.tau[:, -1] = run.system.accelerations(options.steps * options.dt, q, v)[1]
         return path
 
-    def steps(
-        self,
-        system: System,
-        q: np.ndarray,
-        v: np.ndarray,
-        *,
-        options: SimulationOptions,
-        guard: Guard,
-        records: Records,
-    ) -> tuple[np.ndarray, np.ndarray, str]:
+    def steps(self, run: Run, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, str]:
         """Run every step; return the final q, v and the path (``"general"``)."""
-        q, v = general_loop(self.step, system, q, v, options=options, guard=guard, records=records)
-        return q, v, "general"
+        return (*general_loop(self.step, run, q, v), "general")
 
 
 def general_loop(
-    step: Step,
-    system: System,
-    q: np.ndarray,
-    v: np.ndarray,
-    *,
-    options: SimulationOptions,
-    guard: Guard,
-    records: Records,
+    step: Step, run: Run, q: np.ndarray, v: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """The general step loop: any forces, any fixed-step ``step``; returns the final q, v."""
+    system, options, guard, records = run.system, run.options, run.guard, run.records
     n_records, dt, every = records.t.size, options.dt, options.record_every
     dead_from = records.diverged_from
     safe_q = np.array(q)

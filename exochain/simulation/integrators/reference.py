@@ -14,9 +14,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from exochain.errors import SimulationDiverged
-from exochain.simulation.guard import Guard
-from exochain.simulation.integrators.base import Integrator, Records
-from exochain.simulation.options import SimulationOptions
+from exochain.simulation.integrators.base import Integrator, Run
 from exochain.simulation.system import HardRelay, System
 
 # Zero-length segments in a row after which the integrator gives up (relays that chatter).
@@ -186,17 +184,9 @@ class ReferenceIntegrator(Integrator):
     integrates_work = True
     vector_space_only = True
 
-    def run(
-        self,
-        system: System,
-        q: np.ndarray,
-        v: np.ndarray,
-        *,
-        options: SimulationOptions,
-        guard: Guard,
-        records: Records,
-    ) -> str:
+    def run(self, run: Run, q: np.ndarray, v: np.ndarray) -> str:
         """Integrate each member to its records; the forces at the records afterwards."""
+        system, options, guard, records = run.system, run.options, run.guard, run.records
         assert records.work is not None
         n, times = q.shape[1], records.t
         out = np.empty((times.size, 2 * n + 1))

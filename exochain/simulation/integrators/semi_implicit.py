@@ -5,9 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from exochain.simulation._fast.stepper import FastStepper, supports
-from exochain.simulation.guard import Guard
-from exochain.simulation.integrators.base import FixedStep, Records, integrate_positions
-from exochain.simulation.options import SimulationOptions
+from exochain.simulation.integrators.base import FixedStep, Run, integrate_positions
 from exochain.simulation.system import System
 
 
@@ -34,25 +32,17 @@ class SemiImplicitEuler(FixedStep):
         v_next = v + dt * a
         return integrate_positions(system, q, dt * v_next), v_next, tau
 
-    def steps(
-        self,
-        system: System,
-        q: np.ndarray,
-        v: np.ndarray,
-        *,
-        options: SimulationOptions,
-        guard: Guard,
-        records: Records,
-    ) -> tuple[np.ndarray, np.ndarray, str]:
+    def steps(self, run: Run, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, str]:
         """Run the fused fast path where the system supports it, else the general loop."""
-        if not (self.fused and supports(system)):
-            return super().steps(system, q, v, options=options, guard=guard, records=records)
-        q, v, dead_from = FastStepper(system, options.dt).run(
+        if not (self.fused and supports(run.system)):
+            return super().steps(run, q, v)
+        records = run.records
+        q, v, dead_from = FastStepper(run.system, run.options.dt).run(
             q,
             v,
-            steps=options.steps,
-            record_every=options.record_every,
-            guard=guard,
+            steps=run.options.steps,
+            record_every=run.options.record_every,
+            guard=run.guard,
             out=(records.q, records.v, records.tau),
         )
         records.diverged_from[:] = dead_from
