@@ -31,4 +31,8 @@ class ScenarioError(ExochainError):
 
 
 class PlaybackError(ExochainError):
-    """A trajectory cannot be played back or written for this chain."""
+    """A trajectory cannot be played back for this chain."""
+
+
+class OutputError(ExochainError):
+    """An output file or folder cannot be written; the message names the path and the reason."""

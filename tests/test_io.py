@@ -1,0 +1,201 @@
+"""The output helper: atomic writes, their temporaries, OutputError and JSON without NaN."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import threading
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from exochain import _io
+from exochain.errors import ExochainError, OutputError
+
+
+def names(folder: Path) -> list[str]:
+    return sorted(p.name for p in folder.iterdir())
+
+
+def test_write_bytes_and_text_replace_the_target_and_leave_no_temporary(tmp_path: Path) -> None:
+    target = tmp_path / "out.json"
+    target.write_text("old")
+    assert _io.write_bytes(target, b"new\n") == target
+    assert target.read_bytes() == b"new\n"
+    assert _io.write_text(str(target), "ä\r\n") == target
+    assert target.read_bytes() == "ä\r\n".encode()  # UTF-8, no newline translation
+    assert names(tmp_path) == ["out.json"]
+
+
+def test_temporary_names_keep_the_suffix_last() -> None:
+    name = _io.temporary_name("run.npz")
+    assert name.startswith(".run.") and name.endswith(".part.npz")
+    assert len(name) == len(".run..part.npz") + 12
+    assert _io.is_temporary_of(name, "run.npz")
+    assert not _io.is_temporary_of(name, "run.png")
+    assert not _io.is_temporary_of(".run.part.npz", "run.npz")
+    assert _io.temporary_name("README").endswith(".part")
+    assert _io.temporary_name("run.npz") != name
+
+
+def test_atomic_path_lets_libraries_write_by_suffix(tmp_path: Path) -> None:
+    target = tmp_path / "arrays.npz"
+    with _io.atomic_path(target) as tmp:
+        assert tmp.parent == tmp_path and tmp.exists() and tmp.stat().st_size == 0
+        np.savez_compressed(tmp, x=np.arange(3))  # np.savez keeps a name ending in .npz
+    with np.load(target) as npz:
+        assert list(npz["x"]) == [0, 1, 2]
+    assert names(tmp_path) == ["arrays.npz"]
+
+
+def test_a_failed_replace_keeps_the_target_and_removes_the_temporary(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    target = tmp_path / "out.txt"
+    target.write_text("old")
+
+    def fail(src: object, dst: object) -> None:
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(os, "replace", fail)
+    with pytest.raises(OutputError) as info:
+        _io.write_text(target, "new")
+    assert str(info.value) == f"cannot write {str(target)!r}: No space left on device"
+    assert isinstance(info.value, ExochainError)
+    assert target.read_text() == "old"
+    assert names(tmp_path) == ["out.txt"]
+
+
+@pytest.mark.parametrize("error", [KeyboardInterrupt, RuntimeError])
+def test_a_writer_that_raises_leaves_nothing_behind(
+    tmp_path: Path, error: type[BaseException]
+) -> None:
+    target = tmp_path / "figure.png"
+    target.write_bytes(b"old")
+    seen = []
+    with pytest.raises(error), _io.atomic_path(target) as tmp:  # not turned into OutputError
+        seen.append(tmp)
+        tmp.write_bytes(b"half a fi")
+        raise error("interrupted")
+    assert not seen[0].exists()
+    assert target.read_bytes() == b"old"
+    assert names(tmp_path) == ["figure.png"]
+
+
+def test_an_os_error_of_the_writer_is_an_output_error(tmp_path: Path) -> None:
+    target = tmp_path / "out.bin"
+    with pytest.raises(OutputError, match=r"cannot write .*out\.bin.*: Disk quota exceeded"):
+        with _io.atomic_path(target):
+            raise OSError(122, "Disk quota exceeded")
+    assert names(tmp_path) == []
+
+
+def test_threads_writing_one_target_use_their_own_temporaries(tmp_path: Path) -> None:
+    target, n = tmp_path / "shared.json", 8
+    barrier = threading.Barrier(n)
+    temporaries: list[Path] = []
+    errors: list[BaseException] = []
+
+    def write(k: int) -> None:
+        try:
+            with _io.atomic_path(target) as tmp:
+                temporaries.append(tmp)
+                tmp.write_text(f"writer {k}\n")
+                barrier.wait(timeout=10)  # every writer holds its temporary at once
+        except BaseException as exc:  # pragma: no cover - reported below
+            errors.append(exc)
+
+    threads = [threading.Thread(target=write, args=(k,)) for k in range(n)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join()
+    assert errors == []
+    assert len({tmp.name for tmp in temporaries}) == n
+    assert target.read_text() in {f"writer {k}\n" for k in range(n)}
+    assert names(tmp_path) == ["shared.json"]
+
+
+@pytest.mark.parametrize(
+    ("where", "reason"),
+    [
+        ("file.txt/out.json", "Not a directory"),  # a folder path that is a file
+        ("missing/out.json", "No such file or directory"),
+        ("folder", "Is a directory"),  # a folder where the file should go
+    ],
+)
+def test_unwritable_targets_raise_one_line_naming_the_path(
+    tmp_path: Path, where: str, reason: str
+) -> None:
+    (tmp_path / "file.txt").write_text("a regular file")
+    (tmp_path / "folder").mkdir()
+    before = names(tmp_path)
+    target = tmp_path / where
+    with pytest.raises(OutputError) as info:
+        _io.write_bytes(target, b"{}")
+    assert str(info.value) == f"cannot write {str(target)!r}: {reason}"
+    assert names(tmp_path) == before
+    assert names(tmp_path / "folder") == []
+
+
+def test_a_read_only_folder_raises(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    # chmod does not stop root (the CI's user): the system's refusal is simulated instead.
+    real_open = os.open
+
+    def refuse(path: object, flags: int, *args: object) -> int:
+        if Path(str(path)).parent == tmp_path and flags & os.O_CREAT:
+            raise PermissionError(13, "Permission denied")
+        return real_open(path, flags, *args)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(os, "open", refuse)
+    target = tmp_path / "out.json"
+    with pytest.raises(OutputError) as info:
+        _io.write_bytes(target, b"{}")
+    assert str(info.value) == f"cannot write {str(target)!r}: Permission denied"
+    assert names(tmp_path) == []
+
+
+def test_make_folder(tmp_path: Path) -> None:
+    assert _io.make_folder(tmp_path / "a" / "b") == tmp_path / "a" / "b"
+    assert (tmp_path / "a" / "b").is_dir()
+    (tmp_path / "file.txt").write_text("x")
+    with pytest.raises(OutputError, match=r"cannot create '.*file\.txt/sub': Not a directory"):
+        _io.make_folder(tmp_path / "file.txt" / "sub")
+
+
+def test_remove_stale_removes_only_this_targets_temporaries(tmp_path: Path) -> None:
+    stale = [tmp_path / _io.temporary_name("run.npz") for _ in range(2)]
+    kept = [
+        tmp_path / _io.temporary_name("run.png"),  # another target's
+        tmp_path / ".run.npz.part",  # not the helper's pattern
+        tmp_path / ".run.notahexnumber.part.npz",
+        tmp_path / "run.npz",
+    ]
+    for path in (*stale, *kept):
+        path.write_bytes(b"")
+    assert sorted(_io.remove_stale(tmp_path / "run.npz")) == sorted(stale)
+    assert names(tmp_path) == sorted(p.name for p in kept)
+    assert _io.remove_stale(tmp_path / "missing" / "run.npz") == []
+
+
+def test_json_has_null_for_nan_and_plain_numbers_for_numpy() -> None:
+    data = {
+        "b": [math.nan, math.inf, -math.inf, 1.5],
+        "a": (np.float64(np.nan), np.float32(2.0), np.int64(3), np.bool_(True)),
+        "c": np.array([[1.0, np.nan], [np.inf, 4.0]]),
+        "d": {"nested": float("nan"), "text": "x", "none": None},
+    }
+    text = _io.to_json(data)
+    assert text.endswith("}\n") and text.index('"a"') < text.index('"b"')  # keys sorted
+    assert json.loads(text) == {
+        "a": [None, 2.0, 3, True],
+        "b": [None, None, None, 1.5],
+        "c": [[1.0, None], [None, 4.0]],
+        "d": {"nested": None, "none": None, "text": "x"},
+    }
+    assert _io.json_bytes(data) == text.encode()
+    assert _io.to_json({"y": 1, "x": 2}) == _io.to_json({"x": 2, "y": 1})  # stable
+    with pytest.raises(TypeError):
+        _io.to_json({"path": Path("x")})
