@@ -20,7 +20,7 @@ import pytest
 import umsgpack
 
 import exochain
-from exochain.errors import ExochainError, PlaybackError
+from exochain.errors import ExochainError, OutputError, PlaybackError
 from exochain.models import _resources
 from exochain.output import playback
 from exochain.output.playback import build_animation, serve, to_html
@@ -269,7 +269,7 @@ def test_unwritable_path_raises_naming_it(where: str, tmp_path: Path) -> None:
     chain = load("model1")
     target = where.replace("<dir>", str(tmp_path)).replace("<missing>", str(tmp_path / "no"))
     before = sorted(tmp_path.iterdir())
-    with pytest.raises(PlaybackError, match=re.escape(f"cannot write {target!r}")) as info:
+    with pytest.raises(OutputError, match=re.escape(f"cannot write {target!r}")) as info:
         to_html(chain, swing(chain), target)
     assert "\n" not in str(info.value)
     assert sorted(tmp_path.iterdir()) == before
@@ -285,7 +285,7 @@ def test_failed_write_leaves_the_old_file_and_no_part(
         raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(Path, "replace", fail)
-    with pytest.raises(PlaybackError, match="No space left on device"):
+    with pytest.raises(OutputError, match="No space left on device"):
         to_html(chain, swing(chain), out)
     assert [p.name for p in tmp_path.iterdir()] == ["out.html"]
     assert out.read_text() == "old"

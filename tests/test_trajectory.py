@@ -6,7 +6,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from exochain import ParameterError, Relay, Trajectory, load_model, simulate, simulate_batch
+from exochain import (
+    OutputError,
+    ParameterError,
+    Relay,
+    Trajectory,
+    load_model,
+    simulate,
+    simulate_batch,
+)
 
 
 @pytest.fixture(scope="module")
@@ -78,15 +86,23 @@ def test_batch_indexing() -> None:
 
 
 @pytest.mark.parametrize(
-    ("target", "fragment"),
-    [("run.txt", "accepted: a .npz path"), ("missing/run.npz", "cannot write")],
+    ("target", "error", "fragment"),
+    [
+        ("run.txt", ParameterError, "accepted: a .npz path"),
+        ("missing/run.npz", OutputError, "cannot write .*: No such file or directory"),
+        ("file.txt/run.npz", OutputError, "cannot write .*: Not a directory"),
+    ],
 )
 def test_bad_output_paths_leave_nothing(
-    traj: Trajectory, tmp_path: Path, target: str, fragment: str
+    traj: Trajectory, tmp_path: Path, target: str, error: type[Exception], fragment: str
 ) -> None:
-    with pytest.raises(ParameterError, match=fragment):
+    (tmp_path / "file.txt").write_text("a file")
+    with pytest.raises(error, match=fragment):
         traj.save(tmp_path / target)
-    assert list(tmp_path.rglob("*")) == []
+    if error is OutputError:
+        with pytest.raises(OutputError, match=fragment):
+            traj.to_csv(tmp_path / target.replace(".npz", ".csv"))
+    assert [p.name for p in tmp_path.rglob("*")] == ["file.txt"]
 
 
 def test_loading_a_non_trajectory_file_is_an_error(tmp_path: Path) -> None:

@@ -19,7 +19,6 @@ import math
 import subprocess
 import sys
 import time
-import uuid
 import warnings
 import weakref
 import webbrowser
@@ -36,6 +35,7 @@ from meshcat.animation import Animation
 from meshcat.commands import SetAnimation
 from pinocchio.visualize import MeshcatVisualizer
 
+from exochain._io import write_text
 from exochain.chain import Chain
 from exochain.errors import PlaybackError
 from exochain.simulation.trajectory import Trajectory
@@ -163,8 +163,8 @@ def to_html(
         ``path``.
 
     Raises:
-        PlaybackError: Bad input (see `build_animation`), an unreadable or non-PNG overlay, or
-            ``path`` cannot be written; no partial file is left behind.
+        PlaybackError: Bad input (see `build_animation`), an unreadable or non-PNG overlay.
+        OutputError: ``path`` cannot be written; no partial file is left behind.
     """
     path = Path(path)
     image = "" if overlay is None else _overlay(overlay)
@@ -178,17 +178,7 @@ def to_html(
         frames=playback.n_frames,
         overlay=image,
     )
-    tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex[:8]}.part")
-    try:
-        with tmp.open("x", encoding="utf-8") as handle:
-            handle.write(html)
-        tmp.replace(path)
-    except OSError as exc:
-        raise PlaybackError(f"cannot write {str(path)!r}: {exc.strerror or exc}") from None
-    finally:
-        with contextlib.suppress(OSError):
-            tmp.unlink(missing_ok=True)
-    return path
+    return write_text(path, html)
 
 
 class PlaybackServer:

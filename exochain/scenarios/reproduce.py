@@ -10,18 +10,15 @@ For every scenario NAME, `reproduce` writes into the output folder
   model and its `load_model` parameters), enough for `read_npz` to rebuild the chain;
 - ``NAME.html``: a self-contained meshcat playback with the phase difference as overlay;
 
-and ``summary.json``, the table's rows. Every file is written atomically (a temporary file
-renamed into place), so a failure leaves no half-written file.
+and ``summary.json``, the table's rows. Every file is written atomically (`exochain._io`: a
+temporary file renamed into place), so a failure leaves no half-written file.
 """
 
 from __future__ import annotations
 
 import io
 import json
-import math
-import os
 import sys
-import uuid
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from exochain._io import json_bytes, jsonable, make_folder, remove_stale, to_json, write_bytes
 from exochain.errors import ExochainError, PlaybackError, ScenarioError
 from exochain.scenarios.scenario import (
     ScenarioRun,
@@ -49,10 +47,6 @@ SUMMARY_KEYS = (
     "time_to_sync_s",
     "agrees",
 )
-
-
-def _finite(value: float | None) -> float | None:
-    return None if value is None or not math.isfinite(value) else float(value)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -94,9 +88,9 @@ class Row:
             claim=scenario.claim.text,
             claimed_mode=scenario.claim.mode.value,
             measured_mode=s.mode.value,
-            phase_difference_deg=_finite(s.phase_difference_deg),
-            locking_value=_finite(s.locking_value),
-            time_to_sync_s=_finite(s.time_to_sync_s),
+            phase_difference_deg=jsonable(s.phase_difference_deg),
+            locking_value=jsonable(s.locking_value),
+            time_to_sync_s=jsonable(s.time_to_sync_s),
             agrees=run.agrees,
         )
 
@@ -135,7 +129,7 @@ def record(run: ScenarioRun) -> dict[str, Any]:
     """The contents of ``NAME.json`` for a scenario run (JSON-ready: NaN as None)."""
     scenario = run.scenario
     claim = scenario.claim
-    return {
+    data = {
         "name": scenario.name,
         "figure": scenario.label,
         "title": scenario.title,
@@ -178,11 +172,12 @@ def record(run: ScenarioRun) -> dict[str, Any]:
         },
         "sync": run.sync.to_dict(),
         "also": [{"pair": list(pair), "sync": result.to_dict()} for pair, result in run.also],
-        "record_locking": _finite(run.record_locking),
-        "amplitude_fraction": [_finite(f) for f in run.amplitude_fraction],
+        "record_locking": run.record_locking,
+        "amplitude_fraction": list(run.amplitude_fraction),
         "checks": dict(run.checks),
         "agrees": run.agrees,
     }
+    return jsonable(data)
 
 
 def npz_bytes(run: ScenarioRun) -> bytes:
@@ -205,7 +200,7 @@ def npz_bytes(run: ScenarioRun) -> bytes:
         q=np.asarray(traj.q_paper),
         v=np.asarray(traj.v_paper),
         coords=np.array(scenario.coords),
-        meta=np.array(json.dumps(meta)),
+        meta=np.array(to_json(meta)),
     )
     return buffer.getvalue()
 
@@ -253,25 +248,6 @@ def read_npz(path: str | Path) -> tuple[Any, Trajectory]:
     return chain, traj
 
 
-def write_atomic(path: Path, data: bytes) -> Path:
-    """Write ``data`` to ``path`` through a temporary file renamed into place."""
-    tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex[:8]}.part")
-    try:
-        with tmp.open("xb") as handle:
-            handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
-        tmp.replace(path)
-    except OSError as exc:
-        tmp.unlink(missing_ok=True)
-        raise ExochainError(f"cannot write {str(path)!r}: {exc.strerror or exc}") from None
-    return path
-
-
-def _json(data: Any) -> bytes:
-    return (json.dumps(data, indent=2, allow_nan=False) + "\n").encode()
-
-
 def select(only: Sequence[str] | None) -> tuple[str, ...]:
     """The scenario names to run: all builtin ones, or ``only`` (checked, in figure order)."""
     available = available_scenarios()
@@ -290,16 +266,18 @@ def _reproduce_one(name: str, folder: Path, *, html: bool, fps: float) -> Row:
     run = run_scenario(load_scenario(name))
     files = {
         f"{name}.png": scenario_png(run),
-        f"{name}.json": _json(record(run)),
+        f"{name}.json": json_bytes(record(run)),
         f"{name}.npz": npz_bytes(run),
     }
+    for filename in (*files, f"{name}.html"):
+        remove_stale(folder / filename)
     if html:
         from exochain.output.playback import to_html
 
         page = folder / f"{name}.html"
         to_html(run.chain, run.trajectory, page, fps=fps, overlay=phase_png(run))
     for filename, data in files.items():
-        write_atomic(folder / filename, data)
+        write_bytes(folder / filename, data)
     return Row.from_run(run)
 
 
@@ -325,16 +303,13 @@ def reproduce(
 
     Raises:
         ScenarioError: An unknown name; a scenario that cannot be loaded or classified.
-        ExochainError: A simulation or playback failure, or a file that cannot be written.
+        ExochainError: A simulation or playback failure.
+        OutputError: A file or the folder that cannot be written.
     """
     from tqdm import tqdm
 
     names = select(only)
-    folder = Path(out)
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise ExochainError(f"cannot create {str(folder)!r}: {exc.strerror or exc}") from None
+    folder = make_folder(out)
     rows: list[Row] = []
     with tqdm(names, desc="reproduce", unit="figure", file=sys.stderr, disable=not progress) as bar:
         for name in bar:
@@ -344,6 +319,7 @@ def reproduce(
             except ExochainError as exc:
                 if str(exc).startswith(name):
                     raise
-                raise ExochainError(f"{name}: {exc}") from None
-    write_atomic(folder / "summary.json", _json([row.to_dict() for row in rows]))
+                raise type(exc)(f"{name}: {exc}") from None  # the same kind, e.g. OutputError
+    remove_stale(folder / "summary.json")
+    write_bytes(folder / "summary.json", json_bytes([row.to_dict() for row in rows]))
     return rows

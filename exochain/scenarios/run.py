@@ -15,7 +15,6 @@ different initial conditions), at rest.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -24,6 +23,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from exochain._io import atomic_path, json_bytes, make_folder, remove_stale, write_bytes
 from exochain.analysis.comfort import Comfort, comfort
 from exochain.analysis.sync import SyncResult, analyze
 from exochain.chain import Chain
@@ -168,6 +168,7 @@ def run(
         CoordinatesError: Paper coordinates on a non-planar chain.
         ParameterError: A bad state, pair or option.
         SimulationDiverged: The simulation diverged.
+        OutputError: The folder or a file cannot be written.
     """
     names = chain.coordinate_names(coords)  # raises CoordinatesError for a non-planar chain
     if pair is None and coords == "paper":
@@ -206,9 +207,10 @@ def run(
     exo = None
     if coords == "paper" and spec(chain).pairs:
         exo = comfort(chain, traj, actuators=actuators, method=method)
-    folder = Path(out)
-    folder.mkdir(parents=True, exist_ok=True)
+    folder = make_folder(out)
     stem = name or chain.name
+    for kind in ("npz", "png", "html", "json"):
+        remove_stale(folder / f"{stem}.{kind}")
     files = {"npz": traj.save(folder / f"{stem}.npz")}
     files["png"] = _figure(traj, names, pair, folder / f"{stem}.png", title=stem)
     if html:
@@ -217,7 +219,7 @@ def run(
         files["html"] = to_html(chain, traj, folder / f"{stem}.html", overlay=files["png"])
     files["json"] = folder / f"{stem}.json"
     result = RunResult(stem, chain, traj, pair, sync_result, sync_error, exo, files)
-    files["json"].write_text(json.dumps(result.to_dict(), indent=2) + "\n", encoding="utf-8")
+    write_bytes(files["json"], json_bytes(result.to_dict()))
     return result
 
 
@@ -318,7 +320,6 @@ def _figure(
     axes[0].legend(loc="upper right", fontsize="small")
     for axis in axes:
         axis.grid(alpha=0.3)
-    tmp = path.with_name(f".{path.name}.part.png")
-    figure.savefig(tmp, dpi=110)
-    tmp.replace(path)
+    with atomic_path(path) as tmp:
+        figure.savefig(tmp, dpi=110)
     return path

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 import math
 import sys
 from dataclasses import dataclass
@@ -24,9 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
+from exochain._io import make_folder, remove_stale, to_json, write_bytes
 from exochain.analysis.sync import SyncMode, analyze
 from exochain.errors import ExochainError, ScenarioError
-from exochain.scenarios.reproduce import write_atomic
 from exochain.scenarios.scenario import FORCE_KINDS, SYMBOLS, Scenario, load_chain
 
 MODES = (*(m.value for m in SyncMode), "diverged", "unclassified")
@@ -333,12 +332,12 @@ def heatmap_png(result: SweepResult) -> bytes:
 
 
 def save(result: SweepResult, out: str | Path) -> dict[str, Path]:
-    """Write ``STEM.png`` (heatmap), ``STEM.npz`` and ``STEM.csv`` (the grid) into ``out``."""
-    folder = Path(out)
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise ExochainError(f"cannot create {str(folder)!r}: {exc.strerror or exc}") from None
+    """Write ``STEM.png`` (heatmap), ``STEM.npz`` and ``STEM.csv`` (the grid) into ``out``.
+
+    Raises:
+        OutputError: The folder or a file cannot be written.
+    """
+    folder = make_folder(out)
     y_values = np.array(result.y.values if result.y else [math.nan])
     meta = {
         "scenario": result.scenario.name,
@@ -362,7 +361,7 @@ def save(result: SweepResult, out: str | Path) -> dict[str, Path]:
         phase_difference_deg=result.phase_difference_deg,
         locking_value=result.locking_value,
         time_to_sync_s=result.time_to_sync_s,
-        meta=np.array(json.dumps(meta)),
+        meta=np.array(to_json(meta)),
     )
     text = io.StringIO()
     writer = csv.writer(text, lineterminator="\n")
@@ -392,7 +391,8 @@ def save(result: SweepResult, out: str | Path) -> dict[str, Path]:
         "npz": folder / f"{result.stem}.npz",
         "csv": folder / f"{result.stem}.csv",
     }
-    write_atomic(paths["png"], heatmap_png(result))
-    write_atomic(paths["npz"], buffer.getvalue())
-    write_atomic(paths["csv"], text.getvalue().encode())
+    data = {"png": heatmap_png(result), "npz": buffer.getvalue(), "csv": text.getvalue().encode()}
+    for kind, path in paths.items():
+        remove_stale(path)
+        write_bytes(path, data[kind])
     return paths

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import io
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -10,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from exochain._io import atomic_path, to_json, write_text
 from exochain.errors import ParameterError
 
 _ARRAYS = ("t", "q", "v", "tau", "q_paper", "v_paper", "kinetic", "potential", "work")
@@ -95,7 +97,12 @@ class Trajectory:
         )
 
     def save(self, path: str | Path) -> Path:
-        """Write the trajectory to ``path`` (``.npz``), atomically."""
+        """Write the trajectory to ``path`` (``.npz``), atomically.
+
+        Raises:
+            ParameterError: ``path`` does not end in ``.npz``.
+            OutputError: ``path`` cannot be written.
+        """
         path = Path(path)
         if path.suffix != ".npz":
             raise ParameterError(f"trajectory file {str(path)!r}: accepted: a .npz path")
@@ -105,13 +112,8 @@ class Trajectory:
             "paper_names": self.paper_names,
             "meta": self.meta,
         }
-        tmp = path.with_name(path.name + ".part.npz")
-        try:
-            np.savez_compressed(tmp, **arrays, header=np.array(json.dumps(header)))
-            tmp.replace(path)
-        except OSError as exc:
-            tmp.unlink(missing_ok=True)
-            raise ParameterError(f"cannot write {str(path)!r}: {exc.strerror}") from None
+        with atomic_path(path) as tmp:
+            np.savez_compressed(tmp, **arrays, header=np.array(to_json(header)))
         return path
 
     @classmethod
@@ -132,7 +134,12 @@ class Trajectory:
         )
 
     def to_csv(self, path: str | Path, *, coords: str = "paper") -> Path:
-        """Write ``t`` and the coordinates and velocities of a single run as CSV."""
+        """Write ``t`` and the coordinates and velocities of a single run as CSV, atomically.
+
+        Raises:
+            ParameterError: A batch, or a bad ``coords``.
+            OutputError: ``path`` cannot be written.
+        """
         if self.batch_size is not None:
             raise ParameterError("to_csv writes a single run; index the batch first: traj[i]")
         if coords == "paper" and self.q_paper is not None and self.v_paper is not None:
@@ -143,19 +150,12 @@ class Trajectory:
             raise ParameterError(
                 f"coords={coords!r}: accepted: 'joint', or 'paper' for a planar chain"
             )
-        path = Path(path)
-        tmp = path.with_name(path.name + ".part")
-        try:
-            with tmp.open("w", newline="") as handle:
-                writer = csv.writer(handle)
-                writer.writerow(["t", *names, *(f"{n}_dot" for n in names)])
-                for row in np.column_stack([self.t, q, v]):
-                    writer.writerow([repr(float(x)) for x in row])
-            tmp.replace(path)
-        except OSError as exc:
-            tmp.unlink(missing_ok=True)
-            raise ParameterError(f"cannot write {str(path)!r}: {exc.strerror}") from None
-        return path
+        text = io.StringIO()
+        writer = csv.writer(text)
+        writer.writerow(["t", *names, *(f"{n}_dot" for n in names)])
+        for row in np.column_stack([self.t, q, v]):
+            writer.writerow([repr(float(x)) for x in row])
+        return write_text(path, text.getvalue())
 
     def __repr__(self) -> str:
         shape = "x".join(str(s) for s in self.q.shape)
