@@ -1,5 +1,7 @@
 """exochain: dynamics and synchronization of human-plus-exoskeleton kinematic chains."""
 
+from importlib.metadata import PackageNotFoundError, version
+
 from exochain.analysis.sync import SyncMode, SyncResult, analyze
 from exochain.chain import Chain
 from exochain.coordinates import PaperCoordinates
@@ -38,7 +40,10 @@ from exochain.scenarios.scenario import (
 from exochain.simulation.api import INTEGRATORS, simulate, simulate_batch
 from exochain.simulation.trajectory import Trajectory
 
-__version__ = "0.1.0"
+try:
+    __version__ = version("exochain")  # written once, in pyproject.toml
+except PackageNotFoundError:  # a source tree that was never installed
+    __version__ = "0+unknown"
 
 __all__ = [
     "BUILTIN_MODELS",

@@ -4,10 +4,13 @@ import os
 import re
 import subprocess
 import sys
+import tomllib
 import zipfile
 from pathlib import Path
 
 import pytest
+
+import exochain
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -79,3 +82,8 @@ def test_errata_cite_tests_that_exist() -> None:
         assert f"def {name}(" in source, (
             f"docs/errata.md cites {path}::{name}, which does not exist"
         )
+
+
+def test_version_is_the_one_in_pyproject() -> None:
+    with (ROOT / "pyproject.toml").open("rb") as handle:
+        assert exochain.__version__ == tomllib.load(handle)["project"]["version"]
