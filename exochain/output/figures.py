@@ -5,24 +5,109 @@ first link dashed. exochain adds (c), the phase difference of the pair (and of a
 pair, dotted), wrapped into [-90, 270) deg so that both in-phase (0) and anti-phase (180)
 states draw as continuous lines; the in- and anti-phase bands and the analysis window are
 shaded. Everything is drawn on matplotlib ``Figure`` objects with the Agg canvas (no pyplot,
-no global state, no display) and returned as PNG bytes.
+no global state, no display) and returned as PNG bytes. A run is anything with the attributes
+of `RunLike` (a `ScenarioRun` has them), so that this layer needs nothing from the scenarios.
 """
 
 from __future__ import annotations
 
 import io
 import math
+from typing import Protocol
 
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from exochain.analysis.sync import hilbert_phase, marker_phase, phase_difference, state_phase
-from exochain.scenarios.scenario import ScenarioRun
+from exochain.analysis.sync import (
+    SyncMode,
+    SyncResult,
+    hilbert_phase,
+    marker_phase,
+    phase_difference,
+    state_phase,
+)
+from exochain.simulation.trajectory import Trajectory
 
 FIRST, SECOND, OTHER = "#1f4e9c", "#d9622b", "#555555"
 _BAND = 20.0  # deg, exochain.analysis.sync's default tolerance
+
+
+class ClaimLike(Protocol):
+    """What the figures read of a claim: the claimed mode."""
+
+    @property
+    def mode(self) -> SyncMode:
+        """The claimed mode."""
+        ...
+
+
+class ScenarioLike(Protocol):
+    """What the figures read of a scenario (an `exochain.scenarios.scenario.Scenario`)."""
+
+    @property
+    def label(self) -> str:
+        """The figure's label, e.g. ``"Fig. 2"``."""
+        ...
+
+    @property
+    def title(self) -> str:
+        """What the figure shows."""
+        ...
+
+    @property
+    def model(self) -> str:
+        """The builtin model (``model2``'s links are thighs)."""
+        ...
+
+    @property
+    def method(self) -> str:
+        """The phase method: ``state``, ``marker`` or ``hilbert``."""
+        ...
+
+    @property
+    def pair(self) -> tuple[str, str]:
+        """The two coordinates drawn in (a) and (b) and compared in (c)."""
+        ...
+
+    @property
+    def also(self) -> tuple[tuple[str, str], ...]:
+        """More pairs whose phase difference (c) shows dotted."""
+        ...
+
+    @property
+    def claim(self) -> ClaimLike:
+        """The claim the title compares with."""
+        ...
+
+
+class RunLike(Protocol):
+    """What the figures draw: a scenario run (an `exochain.scenarios.scenario_run.ScenarioRun`)."""
+
+    @property
+    def scenario(self) -> ScenarioLike:
+        """The scenario."""
+        ...
+
+    @property
+    def trajectory(self) -> Trajectory:
+        """The trajectory; the figures read its times ``t``."""
+        ...
+
+    @property
+    def sync(self) -> SyncResult:
+        """The pair's synchronization: its window, mode and measures."""
+        ...
+
+    @property
+    def agrees(self) -> bool:
+        """Whether the claim holds."""
+        ...
+
+    def series(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """The coordinate ``name`` and its rate over time."""
+        ...
 
 
 def png_bytes(figure: Figure, *, dpi: float = 100.0) -> bytes:
@@ -33,7 +118,7 @@ def png_bytes(figure: Figure, *, dpi: float = 100.0) -> bytes:
     return buffer.getvalue()
 
 
-def phase_series(run: ScenarioRun, pair: tuple[str, str]) -> np.ndarray:
+def phase_series(run: RunLike, pair: tuple[str, str]) -> np.ndarray:
     """Phase difference of a pair over the record, deg, wrapped into [-90, 270), (n_t,).
 
     Uses the scenario's phase method (``state``, ``marker`` or ``hilbert``); NaN where the
@@ -60,7 +145,7 @@ def _broken(dphi: np.ndarray) -> np.ndarray:
     return out
 
 
-def _links(run: ScenarioRun) -> tuple[str, str]:
+def _links(run: RunLike) -> tuple[str, str]:
     if run.scenario.model == "model2":
         return "thigh 1", "thigh 2"
     return "first link", "second link"
@@ -81,7 +166,7 @@ def _time_axes(ax: Axes, t: np.ndarray, label: str, letter: str) -> None:
     )
 
 
-def _phase_axes(ax: Axes, run: ScenarioRun) -> None:
+def _phase_axes(ax: Axes, run: RunLike) -> None:
     t = np.asarray(run.trajectory.t)
     w0, w1 = run.sync.window
     ax.axvspan(w0, w1, color="#000000", alpha=0.06, zorder=0, label="analysis window")
@@ -97,7 +182,7 @@ def _phase_axes(ax: Axes, run: ScenarioRun) -> None:
     ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
 
 
-def _summary(run: ScenarioRun) -> str:
+def _summary(run: RunLike) -> str:
     s = run.sync
     parts = [s.mode.value]
     if not math.isnan(s.phase_difference_deg):
@@ -108,7 +193,7 @@ def _summary(run: ScenarioRun) -> str:
     return f"measured: {'; '.join(parts)} (claim: {run.scenario.claim.mode.value}, {verdict})"
 
 
-def scenario_figure(run: ScenarioRun) -> Figure:
+def scenario_figure(run: RunLike) -> Figure:
     """The paper-like figure of a scenario run: angles, angular velocities, phase difference."""
     scenario = run.scenario
     t = np.asarray(run.trajectory.t)
@@ -132,12 +217,12 @@ def scenario_figure(run: ScenarioRun) -> Figure:
     return figure
 
 
-def scenario_png(run: ScenarioRun) -> bytes:
+def scenario_png(run: RunLike) -> bytes:
     """PNG bytes of `scenario_figure`."""
     return png_bytes(scenario_figure(run))
 
 
-def phase_png(run: ScenarioRun) -> bytes:
+def phase_png(run: RunLike) -> bytes:
     """A small PNG of the phase difference alone, e.g. the overlay of an HTML playback."""
     figure = Figure(figsize=(5.0, 2.2), layout="constrained")
     ax = figure.subplots()

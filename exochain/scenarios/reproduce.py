@@ -28,6 +28,9 @@ import numpy as np
 
 from exochain._io import json_bytes, jsonable, make_folder, remove_stale, to_json, write_bytes
 from exochain.errors import ExochainError, PlaybackError, ScenarioError
+from exochain.models.loading import load_model
+from exochain.output import playback
+from exochain.output.figures import phase_png, scenario_png
 from exochain.scenarios.scenario import (
     ScenarioRun,
     available_scenarios,
@@ -214,8 +217,6 @@ def read_npz(path: str | Path) -> tuple[Any, Trajectory]:
     Raises:
         PlaybackError: The file is missing, not an exochain reproduction, or inconsistent.
     """
-    from exochain.models.loading import load_model
-
     path = Path(path)
     try:
         with np.load(path, allow_pickle=False) as npz:
@@ -261,8 +262,6 @@ def select(only: Sequence[str] | None) -> tuple[str, ...]:
 
 def _reproduce_one(name: str, folder: Path, *, html: bool, fps: float) -> Row:
     """Run one scenario; write its figure, JSON, NPZ (and HTML) only once all are computed."""
-    from exochain.output.figures import phase_png, scenario_png
-
     run = run_scenario(load_scenario(name))
     files = {
         f"{name}.png": scenario_png(run),
@@ -272,10 +271,8 @@ def _reproduce_one(name: str, folder: Path, *, html: bool, fps: float) -> Row:
     for filename in (*files, f"{name}.html"):
         remove_stale(folder / filename)
     if html:
-        from exochain.output.playback import to_html
-
         page = folder / f"{name}.html"
-        to_html(run.chain, run.trajectory, page, fps=fps, overlay=phase_png(run))
+        playback.to_html(run.chain, run.trajectory, page, fps=fps, overlay=phase_png(run))
     for filename, data in files.items():
         write_bytes(folder / filename, data)
     return Row.from_run(run)

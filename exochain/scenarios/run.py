@@ -30,6 +30,8 @@ from exochain.chain import Chain
 from exochain.errors import ExochainError, ParameterError
 from exochain.forces import Force
 from exochain.models.exoskeleton import spec
+from exochain.models.limbs import mount
+from exochain.output.playback import to_html
 from exochain.simulation.api import simulate
 from exochain.simulation.trajectory import Trajectory
 
@@ -214,8 +216,6 @@ def run(
     files = {"npz": traj.save(folder / f"{stem}.npz")}
     files["png"] = _figure(traj, names, pair, folder / f"{stem}.png", title=stem)
     if html:
-        from exochain.output.playback import to_html
-
         files["html"] = to_html(chain, traj, folder / f"{stem}.html", overlay=files["png"])
     files["json"] = folder / f"{stem}.json"
     result = RunResult(stem, chain, traj, pair, sync_result, sync_error, exo, files)
@@ -242,8 +242,6 @@ def run_limb(
         mount_options: Further `mount` keywords (``posture``, ``up``, base parameters ...).
         **options: `run` keywords (``t_end``, ``dt``, ``forces``, ``q0`` ...).
     """
-    from exochain.models.limbs import mount
-
     chain = mount(urdf, keep, base=base, **dict(mount_options or {}))
     return run(chain, out=out, **options)
 
@@ -298,7 +296,7 @@ def _figure(
     """Angles (a) and rates (b) over time: the pair (first dotted), or every coordinate.
 
     Drawn on a matplotlib ``Figure`` with the Agg canvas, as `output.figures` does (no pyplot
-    state); the scenario figures there need a `ScenarioRun`, which a free run has not.
+    state); the scenario figures there need a scenario run (`RunLike`), which a free run is not.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure

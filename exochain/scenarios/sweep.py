@@ -26,7 +26,10 @@ import numpy as np
 from exochain._io import make_folder, remove_stale, to_json, write_bytes
 from exochain.analysis.sync import SyncMode, analyze
 from exochain.errors import ExochainError, ScenarioError
+from exochain.forces import Relay, Spring, ViscousDamping
+from exochain.output.figures import png_bytes
 from exochain.scenarios.scenario import FORCE_KINDS, SYMBOLS, Scenario, load_chain
+from exochain.simulation.api import simulate_batch
 
 MODES = (*(m.value for m in SyncMode), "diverged", "unclassified")
 COLORS = ("#2b6cb0", "#e07b39", "#6aa84f", "#bbbbbb", "#f1e6b8", "#222222", "#ffffff")
@@ -170,9 +173,6 @@ def sweep(
     """
     from tqdm import tqdm
 
-    from exochain.forces import Relay, Spring, ViscousDamping
-    from exochain.simulation.api import simulate_batch
-
     t_end = scenario.t_end if t_end is None else float(t_end)
     window = scenario.window if scenario.window and scenario.window[1] <= t_end else None
     ys = y.values if y else (math.nan,)
@@ -282,8 +282,6 @@ def heatmap_png(result: SweepResult) -> bytes:
     from matplotlib.colors import BoundaryNorm, ListedColormap
     from matplotlib.figure import Figure
     from matplotlib.patches import Patch
-
-    from exochain.output.figures import png_bytes
 
     codes = np.vectorize(MODES.index)(result.modes)
     figure = Figure(figsize=(7.2, 5.6 if result.y else 2.6), layout="constrained")
