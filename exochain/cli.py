@@ -238,7 +238,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 def _cmd_play(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from exochain.output import playback
+    from exochain.output import playback, server
 
     source = str(args.source)
     if source.endswith(".npz"):
@@ -252,7 +252,7 @@ def _cmd_play(args: argparse.Namespace) -> int:
         run = run_scenario(source)
         chain, traj, name = run.chain, run.trajectory, run.scenario.name
     if args.serve:
-        playback.serve(
+        server.serve(
             chain, traj, port=args.port, fps=args.fps, speed=args.speed, open_browser=args.open
         )
         return 0

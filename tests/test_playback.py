@@ -9,6 +9,7 @@ import re
 import shutil
 import socket
 import struct
+import time
 import urllib.error
 import urllib.request
 import zlib
@@ -22,8 +23,8 @@ import umsgpack
 import exochain
 from exochain.errors import ExochainError, OutputError, PlaybackError
 from exochain.models import _resources
-from exochain.output import playback
-from exochain.output.playback import build_animation, serve, to_html
+from exochain.output.playback import build_animation, to_html
+from exochain.output.server import serve
 from exochain.simulation.trajectory import Trajectory
 
 HUMAN = "example-robot-data/robots/human_description/robots/human.urdf"
@@ -369,7 +370,7 @@ def test_serve_blocks_until_interrupted(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     chain, pages = load("model1"), []
-    real_sleep = playback.time.sleep
+    real_sleep = time.sleep
 
     def interrupt_once(seconds: float) -> None:  # Ctrl-C while serving
         if pages:
@@ -377,7 +378,7 @@ def test_serve_blocks_until_interrupted(
         pages.append(_get(capsys.readouterr().out.split()[-1]))
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(playback.time, "sleep", interrupt_once)
+    monkeypatch.setattr(time, "sleep", interrupt_once)  # the sleep of the serving loop
     server = serve(chain, swing(chain))  # block=True: returns once interrupted, closed
     assert "MeshCat" in pages[0]
     assert server.process.poll() is not None

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import exochain.output.playback
+import exochain.output.server
 import exochain.scenarios.scenario
 from exochain.cli import main
 from exochain.errors import PlaybackError
@@ -167,7 +168,7 @@ def test_play_serve_hands_the_chain_to_meshcat(
     def fake_serve(chain: object, traj: object, **options: object) -> None:
         calls.append({"chain": chain, "traj": traj, **options})
 
-    monkeypatch.setattr(exochain.output.playback, "serve", fake_serve)
+    monkeypatch.setattr(exochain.output.server, "serve", fake_serve)
     assert run_main(["play", str(out / "fig2.npz"), "--serve", "--port", "7123"])[0] == 0
     (call,) = calls
     assert call["port"] == 7123 and call["fps"] == 30.0 and call["open_browser"] is False
