@@ -30,13 +30,8 @@ from exochain.forces import (
 from exochain.models._resources import BUILTIN_MODELS, example_robot_data_robots
 from exochain.models.extensions import Passive
 from exochain.models.loading import load_model
-from exochain.scenarios.scenario import (
-    Scenario,
-    ScenarioRun,
-    available_scenarios,
-    load_scenario,
-    run_scenario,
-)
+from exochain.scenarios.scenario import Scenario, available_scenarios, load_scenario
+from exochain.scenarios.scenario_run import ScenarioRun, run_scenario
 from exochain.simulation.api import INTEGRATORS, simulate, simulate_batch
 from exochain.simulation.trajectory import Trajectory
 

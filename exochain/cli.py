@@ -247,7 +247,7 @@ def _cmd_play(args: argparse.Namespace) -> int:
         chain, traj = read_npz(source)
         name = Path(source).stem
     else:
-        from exochain.scenarios.scenario import run_scenario
+        from exochain.scenarios.scenario_run import run_scenario
 
         run = run_scenario(source)
         chain, traj, name = run.chain, run.trajectory, run.scenario.name

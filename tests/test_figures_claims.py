@@ -13,12 +13,8 @@ import dataclasses
 import pytest
 
 from exochain.analysis.sync import SyncMode
-from exochain.scenarios.scenario import (
-    ScenarioRun,
-    available_scenarios,
-    load_scenario,
-    run_scenario,
-)
+from exochain.scenarios.scenario import available_scenarios, load_scenario
+from exochain.scenarios.scenario_run import ScenarioRun, run_scenario
 
 FAST = ("fig2", "fig4", "fig5ab", "fig6")
 SLOW = ("fig3", "fig5cd", "fig8", "fig9", "fig10")

@@ -17,7 +17,8 @@ import exochain.scenarios.scenario
 from exochain.cli import main
 from exochain.errors import PlaybackError
 from exochain.scenarios.reproduce import SUMMARY_KEYS, read_npz
-from exochain.scenarios.scenario import load_scenario, run_scenario, scenario_dir
+from exochain.scenarios.scenario import load_scenario, scenario_dir
+from exochain.scenarios.scenario_run import run_scenario
 
 ONLY = ("fig2", "fig4")
 JSON_KEYS = {

@@ -18,14 +18,11 @@ from exochain.scenarios.scenario import (
     COORDS,
     Scenario,
     available_scenarios,
-    load_chain,
     load_scenario,
-    measure,
-    run_scenario,
     scenario_dir,
     scenario_path,
-    simulate_scenario,
 )
+from exochain.scenarios.scenario_run import load_chain, measure, run_scenario, simulate_scenario
 from exochain.simulation.trajectory import Trajectory
 
 FIGURES = ("fig2", "fig3", "fig4", "fig5ab", "fig5cd", "fig6", "fig8", "fig9", "fig10")

@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 
 from exochain.cli import main
-from exochain.scenarios.scenario import Scenario, ScenarioError, load_scenario, run_scenario
+from exochain.scenarios.scenario import Scenario, ScenarioError, load_scenario
+from exochain.scenarios.scenario_run import run_scenario
 from exochain.scenarios.sweep import MODES, Axis, parse_axis, resolve, save, sweep
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"

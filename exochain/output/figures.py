@@ -83,7 +83,7 @@ class ScenarioLike(Protocol):
 
 
 class RunLike(Protocol):
-    """What the figures draw: a scenario run (an `exochain.scenarios.scenario_run.ScenarioRun`)."""
+    """What the figures draw: a scenario run (`exochain.scenarios.scenario_run.ScenarioRun`)."""
 
     @property
     def scenario(self) -> ScenarioLike:

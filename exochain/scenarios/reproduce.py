@@ -31,12 +31,8 @@ from exochain.errors import ExochainError, PlaybackError, ScenarioError
 from exochain.models.loading import load_model
 from exochain.output import playback
 from exochain.output.figures import phase_png, scenario_png
-from exochain.scenarios.scenario import (
-    ScenarioRun,
-    available_scenarios,
-    load_scenario,
-    run_scenario,
-)
+from exochain.scenarios.scenario import available_scenarios, load_scenario
+from exochain.scenarios.scenario_run import ScenarioRun, run_scenario
 from exochain.simulation.trajectory import Trajectory
 
 DEFAULT_OUT = "exochain-output"

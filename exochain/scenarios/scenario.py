@@ -15,26 +15,22 @@ synchronization is measured and the paper's claim about it. The builtin scenario
     [analysis] pair, optional also (more pairs), method, window
     [claim]    mode, text, note, optional bounds (see `Claim`)
 
-`run_scenario` simulates with exactly those forces (``model_forces=False``) and classifies the
-pair with `exochain.analysis.sync.analyze`.
+`exochain.scenarios.scenario_run.run_scenario` simulates with exactly those forces
+(``model_forces=False``) and classifies the pair with `exochain.analysis.sync.analyze`.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from exochain.analysis.sync import METHODS, SyncMode, SyncResult, analyze
-from exochain.chain import Chain
+from exochain.analysis.sync import METHODS, SyncMode
 from exochain.errors import ExochainError, ScenarioError
 from exochain.models import anthropometry
 from exochain.scenarios._toml import TomlReader
-from exochain.simulation.trajectory import Trajectory
+from exochain.simulation.api import INTEGRATORS
 
 # The paper coordinates of each builtin model, and the paper's symbol of each force entry
 # (None: no symbol). The paper reuses E1, E2, k1, k2 for model2's second leg; exochain calls
@@ -67,7 +63,6 @@ PRESETS = {
     "distributed": anthropometry.distributed_preset,
     "equivalent": anthropometry.equivalent_preset,
 }
-INTEGRATORS = ("semi-implicit", "implicit-damping", "rk4", "reference")
 _KEYS = {
     "figure": {"label", "title"},
     "model": {"name", "preset", "mass", "height", "sex", "overrides"},
@@ -282,143 +277,3 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
             },
         ),
     )
-
-
-@dataclass(frozen=True, kw_only=True, eq=False)
-class ScenarioRun:
-    """A scenario's trajectory, its measured synchronization and the claim's checks.
-
-    Attributes:
-        scenario: The scenario.
-        chain: The chain it ran on.
-        trajectory: The trajectory (``q_paper``, ``v_paper`` in the scenario's coordinates).
-        sync: The pair's synchronization over the analysis window.
-        also: ``(pair, result)`` for each further pair.
-        record_locking: The pair's locking value over the whole record.
-        amplitude_fraction: Per link, the amplitude in the analysis window over that in an
-            equally long window at the start.
-        checks: Each part of the claim (``"mode"`` and each bound given) and whether it holds.
-    """
-
-    scenario: Scenario
-    chain: Chain
-    trajectory: Trajectory
-    sync: SyncResult
-    also: tuple[tuple[tuple[str, str], SyncResult], ...]
-    record_locking: float
-    amplitude_fraction: tuple[float, float]
-    checks: Mapping[str, bool] = field(default_factory=dict)
-
-    @property
-    def agrees(self) -> bool:
-        """Whether every part of the claim holds."""
-        return all(self.checks.values())
-
-    def series(self, name: str) -> tuple[np.ndarray, np.ndarray]:
-        """Return the paper coordinate ``name`` and its rate over time, (n_t,) each."""
-        i = self.scenario.coords.index(name)
-        q, v = self.trajectory.q_paper, self.trajectory.v_paper
-        assert q is not None and v is not None
-        return np.asarray(q[:, i]), np.asarray(v[:, i])
-
-
-def load_chain(scenario: Scenario) -> Chain:
-    """Load the scenario's chain: its model with the preset's masses and lengths only."""
-    from exochain.models.loading import load_model
-
-    params: dict[str, Any] = dict(scenario.params)
-    return load_model(scenario.model, **params)
-
-
-def simulate_scenario(scenario: Scenario, chain: Chain | None = None) -> Trajectory:
-    """Simulate the scenario with exactly its paper-coordinate forces."""
-    from exochain.forces import Relay, Spring, ViscousDamping
-    from exochain.simulation.api import simulate
-
-    chain = chain or load_chain(scenario)
-    if chain.paper.names != scenario.coords:
-        raise ScenarioError(f"{scenario.name}: {chain.name} has coordinates {chain.paper.names}")
-    forces = [
-        Relay(list(scenario.relay), coords="paper"),
-        ViscousDamping(list(scenario.damping), coords="paper"),
-        Spring(list(scenario.stiffness), coords="paper"),
-    ]
-    return simulate(
-        chain,
-        list(scenario.q0),
-        list(scenario.v0),
-        forces=forces,
-        t_end=scenario.t_end,
-        dt=scenario.dt,
-        integrator=scenario.integrator,
-        coords="paper",
-        model_forces=False,
-        record_every=scenario.record_every,
-        energy=False,
-    )
-
-
-def _analyze(
-    scenario: Scenario,
-    t: np.ndarray,
-    q: np.ndarray,
-    v: np.ndarray,
-    pair: Any,
-    window: tuple[float, float] | None,
-) -> SyncResult:
-    i, j = (scenario.coords.index(name) for name in pair)
-    try:
-        return analyze(
-            t, q[:, i], q[:, j], v1=v[:, i], v2=v[:, j], method=scenario.method, window=window
-        )
-    except ExochainError as exc:
-        raise ScenarioError(
-            f"{scenario.name}: cannot classify {pair[0]}, {pair[1]}: {exc}"
-        ) from None
-
-
-def measure(scenario: Scenario, chain: Chain, trajectory: Trajectory) -> ScenarioRun:
-    """Classify a scenario's trajectory and check the claim."""
-    t = np.asarray(trajectory.t)
-    q, v = trajectory.q_paper, trajectory.v_paper
-    assert q is not None and v is not None
-    sync = _analyze(scenario, t, q, v, scenario.pair, scenario.window)
-    also = tuple((p, _analyze(scenario, t, q, v, p, scenario.window)) for p in scenario.also)
-    record = _analyze(scenario, t, q, v, scenario.pair, (float(t[0]), float(t[-1])))
-    w0, w1 = sync.window
-    start = t <= t[0] + (w1 - w0)
-    inside = (t >= w0) & (t <= w1)
-    fractions = []
-    for name in scenario.pair:
-        x = q[:, scenario.coords.index(name)]
-        initial = float(np.ptp(x[start]))
-        fractions.append(float(np.ptp(x[inside])) / initial if initial > 0 else math.inf)
-    claim = scenario.claim
-    checks = {"mode": sync.mode is claim.mode}
-    if claim.max_time_to_sync_s is not None:
-        ts = sync.time_to_sync_s
-        checks["max_time_to_sync_s"] = ts is not None and ts <= claim.max_time_to_sync_s
-    if claim.max_record_locking is not None:
-        checks["max_record_locking"] = record.locking_value <= claim.max_record_locking
-    if claim.max_amplitude_fraction is not None:
-        checks["max_amplitude_fraction"] = max(fractions) <= claim.max_amplitude_fraction
-    if claim.min_amplitude_fraction is not None:
-        checks["min_amplitude_fraction"] = min(fractions) >= claim.min_amplitude_fraction
-    return ScenarioRun(
-        scenario=scenario,
-        chain=chain,
-        trajectory=trajectory,
-        sync=sync,
-        also=also,
-        record_locking=record.locking_value,
-        amplitude_fraction=(fractions[0], fractions[1]),
-        checks=checks,
-    )
-
-
-def run_scenario(scenario: Scenario | str | Path) -> ScenarioRun:
-    """Load (if given a name or path), simulate and measure a scenario."""
-    if not isinstance(scenario, Scenario):
-        scenario = load_scenario(scenario)
-    chain = load_chain(scenario)
-    return measure(scenario, chain, simulate_scenario(scenario, chain))

@@ -28,7 +28,8 @@ from exochain.analysis.sync import SyncMode, analyze
 from exochain.errors import ExochainError, ScenarioError
 from exochain.forces import Relay, Spring, ViscousDamping
 from exochain.output.figures import png_bytes
-from exochain.scenarios.scenario import FORCE_KINDS, SYMBOLS, Scenario, load_chain
+from exochain.scenarios.scenario import FORCE_KINDS, SYMBOLS, Scenario
+from exochain.scenarios.scenario_run import load_chain
 from exochain.simulation.api import simulate_batch
 
 MODES = (*(m.value for m in SyncMode), "diverged", "unclassified")
