@@ -72,8 +72,9 @@ def _assignments(option: str, items: Sequence[str]) -> dict[str, float]:
 def _cmd_run(args: argparse.Namespace) -> int:
     from exochain.forces import Relay
     from exochain.models.exoskeleton import exo_relay
-    from exochain.models.limbs import mount, reduce_chain
+    from exochain.models.limbs import mount
     from exochain.models.loading import load_model
+    from exochain.models.reduction import reduce_chain
     from exochain.scenarios.run import run
 
     keep = [j for text in args.keep for j in text.split(",") if j]

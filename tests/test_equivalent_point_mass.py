@@ -20,7 +20,7 @@ from exochain.models.anthropometry import (
     leg_swing_frequencies,
     paper_preset,
 )
-from exochain.models.limbs import reduce_chain
+from exochain.models.reduction import reduce_chain
 
 BODY = {"mass": 75.0, "height": 1.75, "sex": "male"}
 RUN = {"t_end": 8.0, "dt": 1e-3, "integrator": "rk4"}

@@ -8,7 +8,7 @@ import pytest
 from exochain import ModelError, ParameterError, Strap, load_model, model_forces, simulate
 from exochain.dynamics.terms import bias, gravity, mass_matrix
 from exochain.models.exoskeleton import exo_relay, is_exoskeleton, load_person, person_params, spec
-from exochain.models.limbs import reduce_chain
+from exochain.models.reduction import reduce_chain
 from tests.conftest import mujoco_dynamics, random_states
 
 HUMAN = {"m0": 45.0, "m1": 10.0, "m2": 4.3, "l1": 0.42, "l2": 0.5}

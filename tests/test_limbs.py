@@ -13,7 +13,8 @@ import exochain
 from exochain import CoordinatesError, ModelError, ParameterError, load_model
 from exochain.dynamics.terms import bias, mass_matrix
 from exochain.models._resources import example_robot_data_share
-from exochain.models.limbs import locked_urdf, mount, movable_joints, reduce_chain
+from exochain.models.limbs import mount
+from exochain.models.reduction import locked_urdf, movable_joints, reduce_chain
 from exochain.scenarios.run import total_mass
 from tests.conftest import mujoco_dynamics, random_states
 

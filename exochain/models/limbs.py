@@ -5,12 +5,9 @@ joints (e.g. both hips' flexion and both knees), locks every other joint at a re
 and hangs the limb from one of exochain's bases (``urdf/limb_mount.urdf.xacro``): the sliding
 hip of models 1/2, the planar hip of model 3, or a hip fixed to the world. The locked upper body
 becomes part of the base: Pinocchio's ``buildReducedModel`` merges each locked subtree's inertia
-into the body above it, so the total mass is kept.
-
-`reduce_chain` does the locking for any `Chain`: the model by ``pin.buildReducedModel`` (visual
-geometry reduced too), and its URDF by `locked_urdf`, which turns each locked joint into a fixed
-joint whose origin includes the locked angle. The reduced chain's ``urdf`` therefore describes
-the reduced model itself, so other parsers (MuJoCo) load the same dynamics from it.
+into the body above it, so the total mass is kept. The locking is
+`exochain.models.reduction.reduce_chain`'s, which works on any `Chain`; the mounted chain's
+``urdf`` describes the reduced model itself (locked joints fixed at the posture).
 
 Orientation: exochain's gravity is along world ``-z`` and its profile view looks along world
 ``y``. ``human.urdf`` follows the ISB convention (``y`` up, ``z`` lateral); ``up="auto"`` finds
@@ -34,8 +31,13 @@ import pinocchio as pin
 from exochain.chain import Chain
 from exochain.errors import ModelError, ParameterError
 from exochain.models import _resources, _xacro
-from exochain.models.extensions import parse_passive
 from exochain.models.loading import _check_builtin, _urdf_text, build_chain
+from exochain.models.reduction import (
+    check_joint_names,
+    movable_joints,
+    parse_urdf,
+    reduce_chain,
+)
 
 BASES = ("slider", "planar", "fixed")
 BASE_JOINTS = {"slider": ("base_x",), "planar": ("base_x", "base_y", "base_phi"), "fixed": ()}
@@ -58,8 +60,6 @@ BASE_PARAMS = {
 UP_AXES = ("auto", "x", "y", "z", "-x", "-y", "-z")
 LIMITS = ("free", "urdf")
 _FREE_LIMIT = 2 * math.pi  # |q| bound of a kept revolute joint with limits="free", rad
-_MOVABLE = ("revolute", "continuous", "prismatic", "floating", "planar")
-_JOINT_DETAILS = ("axis", "limit", "dynamics", "mimic", "safety_controller", "calibration")
 
 
 def mount(
@@ -109,20 +109,14 @@ def mount(
     base = _choice("base", base, BASES)
     up = _choice("up", up, UP_AXES)
     limits = _choice("limits", limits, LIMITS)
-    accepted = BASE_PARAMS[base]
-    for name in base_params:
-        if name not in accepted:
-            raise ParameterError(
-                f"unknown parameter {name!r} for base {base!r}; accepted: {', '.join(accepted)}"
-            )
-    _check_builtin(dict(base_params))
+    _check_base_params(base, base_params)
     text, label, _ = _urdf_text(source, dict(urdf_args or {}))
-    limb = _parse(text, label)
+    limb = parse_urdf(text, label)
     robot = limb.get("name", "limb")
     joints = movable_joints(text)
-    keep = _check_names("keep", keep, joints, robot)
+    keep = check_joint_names("keep", keep, joints, robot)
     posture = dict(posture or {})
-    _check_names("posture", list(posture), [j for j in joints if j not in keep], robot)
+    check_joint_names("posture", list(posture), [j for j in joints if j not in keep], robot)
     if limits == "free":
         _free_limits(limb, keep)
     if rpy is None:
@@ -140,153 +134,25 @@ def mount(
     mount_xacro = _resources.urdf_dir() / "limb_mount.urdf.xacro"
     merged = _merge(ET.fromstring(_xacro.render(mount_xacro, args)), limb, f"{robot}_{base}")
     declared = _xacro.declared_args(mount_xacro)
-    params = {k: v for k, v in declared.items() if k in accepted} | _as_text(args)
+    params = {k: v for k, v in declared.items() if k in BASE_PARAMS[base]} | _as_text(args)
     full = build_chain(merged, source=label, params=params, g=g, package_dirs=package_dirs)
     return reduce_chain(full, (*BASE_JOINTS[base], *keep), posture=posture)
 
 
-def reduce_chain(
-    chain: Chain, keep: Sequence[str], *, posture: Mapping[str, float] | None = None
-) -> Chain:
-    """Lock every joint of ``chain`` but ``keep`` (e.g. a sliding hip's ``base_x``: a fixed hip).
-
-    Args:
-        chain: Any chain.
-        keep: The joints that stay movable (any order; the chain's order is kept).
-        posture: Values of locked one-DOF joints (rad or m), by name; the others at neutral.
-
-    Returns:
-        The reduced `Chain`: its model by ``pin.buildReducedModel`` (visuals too), its ``urdf``
-        by `locked_urdf`, its passive elements those of the kept joints.
-
-    Raises:
-        ParameterError: A name in ``keep`` or ``posture`` that is not a joint of the chain to
-            keep or to lock, or a posture for a multi-DOF joint.
-    """
-    model = chain.model
-    names = chain.joint_names
-    keep = _check_names("keep", keep, names, chain.name)
-    posture = dict(posture or {})
-    locked_names = [n for n in names if n not in keep]
-    _check_names("posture", list(posture), locked_names, chain.name)
-    q_ref = pin.neutral(model)
-    values = {}
-    for name in locked_names:
-        joint = model.getJointId(name)
-        value = float(posture.get(name, 0.0))
-        if not math.isfinite(value):
-            raise ParameterError(f"posture {name}={value!r}: accepted: a finite number")
-        if model.nqs[joint] == 1:
-            q_ref[model.idx_qs[joint]] = value
-        elif model.nqs[joint] == 2 and model.nvs[joint] == 1:  # continuous: (cos, sin)
-            q_ref[model.idx_qs[joint] : model.idx_qs[joint] + 2] = (
-                math.cos(value),
-                math.sin(value),
-            )
-        elif name in posture:
+def _check_base_params(base: str, params: Mapping[str, float]) -> None:
+    accepted = BASE_PARAMS[base]
+    for name in params:
+        if name not in accepted:
             raise ParameterError(
-                f"posture {name}={value!r}: {name!r} has {model.nvs[joint]} DOF; accepted: "
-                "postures of one-DOF joints (the others lock at neutral)"
+                f"unknown parameter {name!r} for base {base!r}; accepted: {', '.join(accepted)}"
             )
-        values[name] = value
-    ids = [model.getJointId(n) for n in locked_names]
-    reduced, visual = pin.buildReducedModel(model, chain.visual_model, ids, q_ref)
-    reduced.gravity = model.gravity
-    urdf = locked_urdf(chain.urdf, values)
-    kept = tuple(reduced.names[1:])
-    if kept != tuple(n for n in names if n in keep):
-        raise ModelError(f"{chain.name}: the reduced joints {list(kept)} are not those kept")
-    passive = parse_passive(urdf, list(kept), np.array(reduced.damping))
-    return Chain(
-        name=chain.name,
-        model=reduced,
-        visual_model=visual,
-        passive=passive,
-        urdf=urdf,
-        params={**chain.params, "keep": ",".join(n for n in names if n in keep)},
-        source=chain.source,
-    )
-
-
-def locked_urdf(urdf: str, locked: Mapping[str, float]) -> str:
-    """Return ``urdf`` with each joint in ``locked`` fixed at its value (rad or m).
-
-    A revolute or continuous joint's origin is composed with the rotation by its value about
-    its axis, a prismatic one's with the translation; floating and planar joints lock at the
-    identity. Extension elements (``<exochain>``, ``<exoskeleton>``) that name a locked joint
-    are dropped.
-    """
-    root = _parse(urdf, "the URDF")
-    found = set()
-    for joint in root.findall("joint"):
-        name = joint.get("name", "")
-        if name not in locked:
-            continue
-        found.add(name)
-        kind = joint.get("type", "")
-        placement = _origin(joint)
-        axis = _axis(joint)
-        value = float(locked[name])
-        if kind in ("revolute", "continuous"):
-            placement = placement * pin.SE3(pin.exp3(axis * value), np.zeros(3))
-        elif kind == "prismatic":
-            placement = placement * pin.SE3(np.eye(3), axis * value)
-        joint.set("type", "fixed")
-        for tag in _JOINT_DETAILS:
-            for element in joint.findall(tag):
-                joint.remove(element)
-        _set_origin(joint, placement)
-    missing = sorted(set(locked) - found)
-    if missing:
-        raise ParameterError(f"locked joint {missing[0]!r} is not in the URDF")
-    for tag in ("exochain", "exoskeleton"):
-        for extension in root.findall(tag):
-            for element in list(extension):
-                named = {element.get(k) for k in ("joint", "human", "exo")} - {None}
-                if named & set(locked):
-                    extension.remove(element)
-    ET.indent(root, space="  ")
-    return '<?xml version="1.0"?>\n' + ET.tostring(root, encoding="unicode") + "\n"
-
-
-def movable_joints(urdf: str) -> tuple[str, ...]:
-    """Return the names of the non-fixed joints of a URDF document, in document order."""
-    root = _parse(urdf, "the URDF")
-    return tuple(j.get("name", "") for j in root.findall("joint") if j.get("type") in _MOVABLE)
+    _check_builtin(dict(params))
 
 
 def _choice(name: str, value: str, accepted: Sequence[str]) -> str:
     if value not in accepted:
         raise ParameterError(f"{name}={value!r}: accepted: {', '.join(map(repr, accepted))}")
     return value
-
-
-def _check_names(
-    what: str, names: Sequence[str], joints: Sequence[str], robot: str
-) -> tuple[str, ...]:
-    if isinstance(names, str):
-        names = [n for n in names.split(",") if n]
-    if what == "keep" and not names:
-        raise ParameterError(f"keep is empty; accepted: joints of {robot}: {', '.join(joints)}")
-    for name in names:
-        if name not in joints:
-            raise ParameterError(
-                f"{what} names joint {name!r}, which {robot} does not have; its "
-                f"{'movable ' if what == 'keep' else 'lockable '}joints: {', '.join(joints)}"
-            )
-    if len(set(names)) != len(names):
-        raise ParameterError(f"{what} names a joint twice: {list(names)}")
-    return tuple(j for j in joints if j in names)
-
-
-def _parse(urdf: str, label: str) -> ET.Element:
-    try:
-        root = ET.fromstring(urdf)
-    except ET.ParseError as exc:
-        raise ModelError(f"malformed URDF XML in {label}: {exc}") from None
-    if root.tag != "robot":
-        raise ModelError(f"{label}: root element is <{root.tag}>; accepted: <robot>")
-    return root
 
 
 def _root_link(root: ET.Element, label: str) -> str:
@@ -377,43 +243,6 @@ def _has_ancestor(model: pin.Model, joint: int, among: Sequence[int]) -> bool:
             return True
         parent = model.parents[parent]
     return False
-
-
-def _floats(text: str | None, default: tuple[float, float, float]) -> np.ndarray:
-    if not text:
-        return np.array(default, dtype=float)
-    try:
-        values = np.array([float(x) for x in text.split()], dtype=float)
-    except ValueError:
-        raise ModelError(f"URDF vector {text!r} is not three numbers") from None
-    if values.shape != (3,):
-        raise ModelError(f"URDF vector {text!r} is not three numbers")
-    return values
-
-
-def _origin(joint: ET.Element) -> pin.SE3:
-    origin = joint.find("origin")
-    xyz = _floats(None if origin is None else origin.get("xyz"), (0.0, 0.0, 0.0))
-    rpy = _floats(None if origin is None else origin.get("rpy"), (0.0, 0.0, 0.0))
-    return pin.SE3(pin.rpy.rpyToMatrix(*rpy), xyz)
-
-
-def _axis(joint: ET.Element) -> np.ndarray:
-    element = joint.find("axis")
-    axis = _floats(None if element is None else element.get("xyz"), (1.0, 0.0, 0.0))
-    norm = np.linalg.norm(axis)
-    if norm == 0:
-        raise ModelError(f"joint {joint.get('name')!r} has a zero axis")
-    return axis / norm
-
-
-def _set_origin(joint: ET.Element, placement: pin.SE3) -> None:
-    origin = joint.find("origin")
-    if origin is None:
-        origin = ET.SubElement(joint, "origin")
-    rpy = pin.rpy.matrixToRpy(placement.rotation)
-    origin.set("xyz", " ".join(repr(float(x)) for x in placement.translation))
-    origin.set("rpy", " ".join(repr(float(x)) for x in rpy))
 
 
 def _as_text(values: Mapping[str, object]) -> dict[str, str]:
