@@ -1,5 +1,7 @@
 """exochain: dynamics and synchronization of human-plus-exoskeleton kinematic chains."""
 
+from importlib.metadata import PackageNotFoundError, version
+
 from exochain.analysis.sync import SyncMode, SyncResult, analyze
 from exochain.chain import Chain
 from exochain.coordinates import PaperCoordinates
@@ -11,6 +13,7 @@ from exochain.errors import (
     CoordinatesError,
     ExochainError,
     ModelError,
+    OutputError,
     ParameterError,
     PlaybackError,
     ScenarioError,
@@ -27,17 +30,15 @@ from exochain.forces import (
 )
 from exochain.models import BUILTIN_MODELS, example_robot_data_robots
 from exochain.models.loading import load_model
-from exochain.scenarios.scenario import (
-    Scenario,
-    ScenarioRun,
-    available_scenarios,
-    load_scenario,
-    run_scenario,
-)
+from exochain.scenarios.scenario import Scenario, available_scenarios, load_scenario
+from exochain.scenarios.scenario_run import ScenarioRun, run_scenario
 from exochain.simulation import INTEGRATORS, Integrator, SimulationOptions, simulate, simulate_batch
 from exochain.simulation.trajectory import Trajectory
 
-__version__ = "0.1.0"
+try:
+    __version__ = version("exochain")  # written once, in pyproject.toml
+except PackageNotFoundError:  # a source tree that was never installed
+    __version__ = "0+unknown"
 
 __all__ = [
     "BUILTIN_MODELS",
@@ -51,6 +52,7 @@ __all__ = [
     "Integrator",
     "MatrixForm",
     "ModelError",
+    "OutputError",
     "PaperCoordinates",
     "ParameterError",
     "Passive",

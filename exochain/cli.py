@@ -71,8 +71,9 @@ def _assignments(option: str, items: Sequence[str]) -> dict[str, float]:
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from exochain.forces import Relay, exo_relay
-    from exochain.models.limbs import mount, reduce_chain
+    from exochain.models.limbs import mount
     from exochain.models.loading import load_model
+    from exochain.models.reduction import reduce_chain
     from exochain.scenarios.run import run
 
     keep = [j for text in args.keep for j in text.split(",") if j]
@@ -237,7 +238,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 def _cmd_play(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from exochain.output import playback
+    from exochain.output import playback, server
 
     source = str(args.source)
     if source.endswith(".npz"):
@@ -246,12 +247,12 @@ def _cmd_play(args: argparse.Namespace) -> int:
         chain, traj = read_npz(source)
         name = Path(source).stem
     else:
-        from exochain.scenarios.scenario import run_scenario
+        from exochain.scenarios.scenario_run import run_scenario
 
         run = run_scenario(source)
         chain, traj, name = run.chain, run.trajectory, run.scenario.name
     if args.serve:
-        playback.serve(
+        server.serve(
             chain, traj, port=args.port, fps=args.fps, speed=args.speed, open_browser=args.open
         )
         return 0

@@ -13,14 +13,14 @@ import numpy as np
 import pytest
 
 from exochain import load_model, simulate
-from exochain.analysis import sync
+from exochain.analysis import phase
 from exochain.models.anthropometry import (
     distributed_preset,
     equivalent_preset,
     leg_swing_frequencies,
     paper_preset,
 )
-from exochain.models.limbs import reduce_chain
+from exochain.models.reduction import reduce_chain
 
 BODY = {"mass": 75.0, "height": 1.75, "sex": "male"}
 RUN = {"t_end": 8.0, "dt": 1e-3, "integrator": "rk4"}
@@ -60,8 +60,8 @@ def test_equivalent_point_masses_swing_exactly_as_the_distributed_leg(case: str)
     np.testing.assert_allclose(b.q_paper, a.q_paper, rtol=0, atol=1e-9)
     np.testing.assert_allclose(b.v_paper, a.v_paper, rtol=0, atol=1e-9)
     i = distributed.paper.names.index("phi1")
-    period = 1 / sync.frequency(a.t, a.q_paper[:, i])
-    np.testing.assert_allclose(1 / sync.frequency(b.t, b.q_paper[:, i]), period, rtol=0, atol=1e-9)
+    period = 1 / phase.frequency(a.t, a.q_paper[:, i])
+    np.testing.assert_allclose(1 / phase.frequency(b.t, b.q_paper[:, i]), period, rtol=0, atol=1e-9)
     if not fixed:  # the total mass is kept: the base carries what the point masses drop
         masses = [
             sum(c.model.inertias[j].mass for j in range(c.model.njoints))
@@ -75,7 +75,7 @@ def test_the_paper_rule_swings_too_slowly() -> None:
     paper = _chain("model1", paper_preset, True, {})
     small = {"phi1": 0.05, "phi2": -0.04}  # small amplitude: the linear frequency
     a, p = _swing(distributed, small), _swing(paper, small)
-    f_distributed, f_paper = (sync.frequency(x.t, x.q_paper[:, 0]) for x in (a, p))
+    f_distributed, f_paper = (phase.frequency(x.t, x.q_paper[:, 0]) for x in (a, p))
     error = f_paper / f_distributed - 1
     expected = leg_swing_frequencies(**BODY)
     np.testing.assert_allclose(error, expected["paper_error"], atol=1e-3)  # measured -22.9 %

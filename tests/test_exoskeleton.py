@@ -8,8 +8,8 @@ import pytest
 from exochain import ModelError, ParameterError, Strap, load_model, model_forces, simulate
 from exochain.dynamics.terms import bias, gravity, mass_matrix
 from exochain.forces import exo_relay
-from exochain.models.limbs import reduce_chain
 from exochain.models.people import load_person, person_params
+from exochain.models.reduction import reduce_chain
 from tests.conftest import mujoco_dynamics, random_states
 
 HUMAN = {"m0": 45.0, "m1": 10.0, "m2": 4.3, "l1": 0.42, "l2": 0.5}

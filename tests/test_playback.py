@@ -9,6 +9,7 @@ import re
 import shutil
 import socket
 import struct
+import time
 import urllib.error
 import urllib.request
 import zlib
@@ -20,10 +21,10 @@ import pytest
 import umsgpack
 
 import exochain
-from exochain.errors import ExochainError, PlaybackError
+from exochain.errors import ExochainError, OutputError, PlaybackError
 from exochain.models import _resources
-from exochain.output import playback
-from exochain.output.playback import build_animation, serve, to_html
+from exochain.output.playback import build_animation, to_html
+from exochain.output.server import serve
 from exochain.simulation.trajectory import Trajectory
 
 HUMAN = "example-robot-data/robots/human_description/robots/human.urdf"
@@ -269,7 +270,7 @@ def test_unwritable_path_raises_naming_it(where: str, tmp_path: Path) -> None:
     chain = load("model1")
     target = where.replace("<dir>", str(tmp_path)).replace("<missing>", str(tmp_path / "no"))
     before = sorted(tmp_path.iterdir())
-    with pytest.raises(PlaybackError, match=re.escape(f"cannot write {target!r}")) as info:
+    with pytest.raises(OutputError, match=re.escape(f"cannot write {target!r}")) as info:
         to_html(chain, swing(chain), target)
     assert "\n" not in str(info.value)
     assert sorted(tmp_path.iterdir()) == before
@@ -285,7 +286,7 @@ def test_failed_write_leaves_the_old_file_and_no_part(
         raise OSError(28, "No space left on device")
 
     monkeypatch.setattr(Path, "replace", fail)
-    with pytest.raises(PlaybackError, match="No space left on device"):
+    with pytest.raises(OutputError, match="No space left on device"):
         to_html(chain, swing(chain), out)
     assert [p.name for p in tmp_path.iterdir()] == ["out.html"]
     assert out.read_text() == "old"
@@ -369,7 +370,7 @@ def test_serve_blocks_until_interrupted(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     chain, pages = load("model1"), []
-    real_sleep = playback.time.sleep
+    real_sleep = time.sleep
 
     def interrupt_once(seconds: float) -> None:  # Ctrl-C while serving
         if pages:
@@ -377,7 +378,7 @@ def test_serve_blocks_until_interrupted(
         pages.append(_get(capsys.readouterr().out.split()[-1]))
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(playback.time, "sleep", interrupt_once)
+    monkeypatch.setattr(time, "sleep", interrupt_once)  # the sleep of the serving loop
     server = serve(chain, swing(chain))  # block=True: returns once interrupted, closed
     assert "MeshCat" in pages[0]
     assert server.process.poll() is not None

@@ -15,9 +15,7 @@ def test_the_readme_has_python_blocks() -> None:
     assert len(BLOCKS) >= 3
 
 
-def test_the_python_blocks_run_in_order(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
+def test_the_python_blocks_run_in_order(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.chdir(tmp_path)  # the snippets write run.npz, run.csv
     namespace: dict[str, object] = {"__name__": "readme"}
     for index, block in enumerate(BLOCKS):

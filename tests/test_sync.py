@@ -9,11 +9,8 @@ import math
 import numpy as np
 import pytest
 
-from exochain.analysis.sync import (
-    METHODS,
-    SyncMode,
+from exochain.analysis.phase import (
     amplitude,
-    analyze,
     circular_mean,
     frequency,
     hilbert_phase,
@@ -22,6 +19,7 @@ from exochain.analysis.sync import (
     phase_difference,
     state_phase,
 )
+from exochain.analysis.sync import METHODS, SyncMode, analyze
 from exochain.errors import ParameterError
 
 FS = 100.0  # Hz, sampling rate of the synthetic records

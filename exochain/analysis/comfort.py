@@ -27,7 +27,8 @@ from typing import Any
 import numpy as np
 from scipy.integrate import trapezoid
 
-from exochain.analysis import sync
+from exochain.analysis import phase
+from exochain.analysis.sync import analyze
 from exochain.chain import Chain
 from exochain.errors import ExochainError, ParameterError
 from exochain.forces import Force
@@ -197,7 +198,7 @@ def _window(
     period = 0.0
     for q, _ in signals:
         try:
-            period = max(period, 1.0 / sync.frequency(t, q))
+            period = max(period, 1.0 / phase.frequency(t, q))
         except ExochainError:  # at rest or too short: no period to respect
             continue
     return max(start, end - max((end - start) / 3, period)), end
@@ -213,7 +214,7 @@ def _phase_lag(
     method: str,
 ) -> tuple[float, float, str]:
     try:
-        result = sync.analyze(t, q_human, q_exo, v1=v_human, v2=v_exo, window=window, method=method)
+        result = analyze(t, q_human, q_exo, v1=v_human, v2=v_exo, window=window, method=method)
     except ExochainError as exc:
         return math.nan, math.nan, f"undefined: {exc}"
     lag = result.phase_difference_deg

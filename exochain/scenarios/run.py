@@ -15,7 +15,6 @@ different initial conditions), at rest.
 
 from __future__ import annotations
 
-import json
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -24,11 +23,14 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from exochain._io import atomic_path, json_bytes, make_folder, remove_stale, write_bytes
 from exochain.analysis.comfort import Comfort, comfort
 from exochain.analysis.sync import SyncResult, analyze
 from exochain.chain import Chain
 from exochain.errors import ExochainError, ParameterError
 from exochain.forces import Force
+from exochain.models.limbs import mount
+from exochain.output.playback import to_html
 from exochain.simulation.api import simulate
 from exochain.simulation.trajectory import Trajectory
 
@@ -167,6 +169,7 @@ def run(
         CoordinatesError: Paper coordinates on a non-planar chain.
         ParameterError: A bad state, pair or option.
         SimulationDiverged: The simulation diverged.
+        OutputError: The folder or a file cannot be written.
     """
     names = chain.coordinate_names(coords)  # raises CoordinatesError for a non-planar chain
     if pair is None and coords == "paper":
@@ -205,18 +208,17 @@ def run(
     exo = None
     if coords == "paper" and chain.exoskeleton.pairs:
         exo = comfort(chain, traj, actuators=actuators, method=method)
-    folder = Path(out)
-    folder.mkdir(parents=True, exist_ok=True)
+    folder = make_folder(out)
     stem = name or chain.name
+    for kind in ("npz", "png", "html", "json"):
+        remove_stale(folder / f"{stem}.{kind}")
     files = {"npz": traj.save(folder / f"{stem}.npz")}
     files["png"] = _figure(traj, names, pair, folder / f"{stem}.png", title=stem)
     if html:
-        from exochain.output.playback import to_html
-
         files["html"] = to_html(chain, traj, folder / f"{stem}.html", overlay=files["png"])
     files["json"] = folder / f"{stem}.json"
     result = RunResult(stem, chain, traj, pair, sync_result, sync_error, exo, files)
-    files["json"].write_text(json.dumps(result.to_dict(), indent=2) + "\n", encoding="utf-8")
+    write_bytes(files["json"], json_bytes(result.to_dict()))
     return result
 
 
@@ -239,8 +241,6 @@ def run_limb(
         mount_options: Further `mount` keywords (``posture``, ``up``, base parameters ...).
         **options: `run` keywords (``t_end``, ``dt``, ``forces``, ``q0`` ...).
     """
-    from exochain.models.limbs import mount
-
     chain = mount(urdf, keep, base=base, **dict(mount_options or {}))
     return run(chain, out=out, **options)
 
@@ -295,7 +295,7 @@ def _figure(
     """Angles (a) and rates (b) over time: the pair (first dotted), or every coordinate.
 
     Drawn on a matplotlib ``Figure`` with the Agg canvas, as `output.figures` does (no pyplot
-    state); the scenario figures there need a `ScenarioRun`, which a free run has not.
+    state); the scenario figures there need a scenario run (`RunLike`), which a free run is not.
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -317,7 +317,6 @@ def _figure(
     axes[0].legend(loc="upper right", fontsize="small")
     for axis in axes:
         axis.grid(alpha=0.3)
-    tmp = path.with_name(f".{path.name}.part.png")
-    figure.savefig(tmp, dpi=110)
-    tmp.replace(path)
+    with atomic_path(path) as tmp:
+        figure.savefig(tmp, dpi=110)
     return path
