@@ -142,7 +142,6 @@ def _mode(
 
 def _check_options(
     method: str,
-    *,
     tolerance_deg: float,
     min_locking: float,
     decay_fraction: float,
@@ -158,6 +157,17 @@ def _check_options(
     ):
         if not ok:
             raise ParameterError(f"{name}={value!r} is out of range; {accepted} accepted")
+
+
+def _signals(
+    t: ArrayLike, q1: ArrayLike, q2: ArrayLike, v1: ArrayLike | None, v2: ArrayLike | None
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray | None, FloatArray | None]:
+    """The checked time vector, the two coordinates and their rates (None: estimated)."""
+    t_arr, x1 = signal(t, q1, "q1")
+    x2 = signal(t_arr, q2, "q2")[1]
+    v1_arr = None if v1 is None else signal(t_arr, v1, "v1")[1]
+    v2_arr = None if v2 is None else signal(t_arr, v2, "v2")[1]
+    return t_arr, x1, x2, v1_arr, v2_arr
 
 
 def _phase(
@@ -206,17 +216,8 @@ def analyze(
     Raises:
         ParameterError: Bad shapes or values, too short a record, an unknown method or option.
     """
-    _check_options(
-        method,
-        tolerance_deg=tolerance_deg,
-        min_locking=min_locking,
-        decay_fraction=decay_fraction,
-        sync_band_deg=sync_band_deg,
-    )
-    t_arr, x1 = signal(t, q1, "q1")
-    x2 = signal(t_arr, q2, "q2")[1]
-    v1_arr = None if v1 is None else signal(t_arr, v1, "v1")[1]
-    v2_arr = None if v2 is None else signal(t_arr, v2, "v2")[1]
+    _check_options(method, tolerance_deg, min_locking, decay_fraction, sync_band_deg)
+    t_arr, x1, x2, v1_arr, v2_arr = _signals(t, q1, q2, v1, v2)
     # The slower link's period sets the shortest window and the smoothing of dphi.
     cycles = [np.diff(centred_crossings(t_arr, x, n)[1]) for n, x in (("q1", x1), ("q2", x2))]
     period = max(float(c.mean()) for c in cycles)

@@ -40,7 +40,8 @@ class Trajectory:
         q_paper: (..., n_t, nv) paper coordinates, or None for a non-planar chain.
         v_paper: (..., n_t, nv) paper velocities, or None.
         kinetic: (..., n_t) kinetic energy, J, or None when not computed.
-        potential: (..., n_t) potential energy (gravity and springs), J, or None.
+        potential: (..., n_t) potential energy: gravity and the energy every force stores
+            (`Force.potential`: springs, strap springs, user springs), J, or None.
         work: (..., n_t) work done by the non-conservative forces since ``t[0]``, J
             (integrated with the state by the ``reference`` integrator; None otherwise).
         joint_names: Joint coordinate names.
