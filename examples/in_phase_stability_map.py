@@ -18,7 +18,8 @@ import argparse
 from collections.abc import Sequence
 
 from exochain.scenarios.scenario import load_scenario
-from exochain.scenarios.sweep import SweepResult, parse_axis, save, sweep
+from exochain.scenarios.sweep import SweepResult, parse_axis, sweep
+from exochain.scenarios.sweep_files import save
 
 
 def boundary(result: SweepResult) -> list[tuple[float, float | None, float | None]]:

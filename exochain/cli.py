@@ -214,7 +214,8 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
     from exochain.scenarios.scenario import load_scenario
-    from exochain.scenarios.sweep import parse_axis, save, sweep
+    from exochain.scenarios.sweep import parse_axis, sweep
+    from exochain.scenarios.sweep_files import save
 
     scenario = load_scenario(args.scenario)
     x = parse_axis(scenario, args.x)

@@ -16,7 +16,8 @@ import pytest
 from exochain.cli import main
 from exochain.scenarios.scenario import Scenario, ScenarioError, load_scenario
 from exochain.scenarios.scenario_run import run_scenario
-from exochain.scenarios.sweep import MODES, Axis, parse_axis, resolve, save, sweep
+from exochain.scenarios.sweep import MODES, Axis, parse_axis, resolve, sweep
+from exochain.scenarios.sweep_files import save
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
@@ -101,6 +102,12 @@ def test_members_equal_single_runs(fig3: Scenario) -> None:
             np.testing.assert_allclose(
                 result.locking_value[iy, ix], single.sync.locking_value, atol=1e-9
             )
+
+
+def test_the_reference_integrator_is_refused(fig3: Scenario) -> None:
+    # simulate_batch's reference integrator takes no per-member forces.
+    with pytest.raises(ScenarioError, match="accepted: semi-implicit, implicit-damping, rk4"):
+        sweep(fig3, parse_axis(fig3, "c_x=10,20"), integrator="reference", progress=False)
 
 
 def test_divergence_and_no_oscillation_are_recorded(fig3: Scenario) -> None:

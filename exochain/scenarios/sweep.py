@@ -8,33 +8,30 @@ names with ``+`` to set several to the same value (``E1+E2``). Masses cannot var
 
 The grid runs as batches of `exochain.simulate_batch` (members that diverge are recorded as
 ``diverged``), each member is classified by `exochain.analyze` over the scenario's window
-(``unclassified`` when it has fewer than two cycles), and `save` writes a heatmap PNG and the
-grid as ``.npz`` and ``.csv``.
+(``unclassified`` when it has fewer than two cycles). `exochain.scenarios.sweep_files.save`
+writes a heatmap PNG and the grid as ``.npz`` and ``.csv``.
 """
 
 from __future__ import annotations
 
-import csv
-import io
 import math
 import sys
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
-from exochain._io import make_folder, remove_stale, to_json, write_bytes
 from exochain.analysis.sync import SyncMode, analyze
 from exochain.errors import ExochainError, ScenarioError
 from exochain.forces import Relay, Spring, ViscousDamping
-from exochain.output.figures import png_bytes
 from exochain.scenarios.scenario import FORCE_KINDS, SYMBOLS, Scenario
 from exochain.scenarios.scenario_run import load_chain
+from exochain.simulation import api
 from exochain.simulation.api import simulate_batch
 
 MODES = (*(m.value for m in SyncMode), "diverged", "unclassified")
-COLORS = ("#2b6cb0", "#e07b39", "#6aa84f", "#bbbbbb", "#f1e6b8", "#222222", "#ffffff")
 _TARGETS = ("q0", "v0", *FORCE_KINDS)
+# The fixed-step integrators: simulate_batch's reference integrator takes no per-member forces.
+INTEGRATORS = tuple(name for name in api.INTEGRATORS if name != "reference")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -166,7 +163,7 @@ def sweep(
         t_end: Duration of each run, s (default: the scenario's). The scenario's window is
             used only if it fits; else analyze's default (the last third).
         dt: Time step, s; records are kept about every 0.01 s.
-        integrator: A fixed-step integrator of `exochain.simulate_batch`.
+        integrator: A fixed-step integrator of `exochain.simulate_batch` (`INTEGRATORS`).
         chunk: Members per `simulate_batch` call (the progress bar's step).
         threads: Worker threads of `simulate_batch`. One is the default: Pinocchio's parallel
             ABA gains little on two cores and slows down many-fold when they are shared.
@@ -174,32 +171,21 @@ def sweep(
     """
     from tqdm import tqdm
 
+    if integrator not in INTEGRATORS:
+        raise ScenarioError(
+            f"sweep integrator {integrator!r}: accepted: {', '.join(INTEGRATORS)} (fixed-step)"
+        )
     t_end = scenario.t_end if t_end is None else float(t_end)
     window = scenario.window if scenario.window and scenario.window[1] <= t_end else None
-    ys = y.values if y else (math.nan,)
-    grid = [(xv, yv) for yv in ys for xv in x.values]
-    base = {
-        k: np.array(scenario.force_vector(k) if k in FORCE_KINDS else getattr(scenario, k))
-        for k in _TARGETS
-    }
-    arrays = {k: np.tile(v, (len(grid), 1)) for k, v in base.items()}
-    for b, (xv, yv) in enumerate(grid):
-        for axis, value in ((x, xv), (y, yv)):
-            for kind, i in axis.targets if axis else ():
-                arrays[kind][b, i] = value
+    arrays = _member_arrays(scenario, x, y)
+    size = len(arrays["q0"])
     chain = load_chain(scenario)
-    i, j = (scenario.coords.index(n) for n in scenario.pair)
-    out: dict[str, list[object]] = {"modes": [], "phase": [], "locking": [], "sync": []}
-    record_every = max(1, round(0.01 / dt))
+    out: list[tuple[str, float, float, float]] = []
     bar = tqdm(
-        total=len(grid),
-        desc=f"sweep {scenario.name}",
-        unit="run",
-        file=sys.stderr,
-        disable=not progress,
+        total=size, desc=f"sweep {scenario.name}", unit="run", file=sys.stderr, disable=not progress
     )
-    for lo in range(0, len(grid), chunk):
-        part = slice(lo, min(lo + chunk, len(grid)))
+    for lo in range(0, size, chunk):
+        part = slice(lo, min(lo + chunk, size))
         traj = simulate_batch(
             chain,
             arrays["q0"][part],
@@ -213,185 +199,62 @@ def sweep(
             dt=dt,
             integrator=integrator,
             model_forces=False,
-            record_every=record_every,
+            record_every=max(1, round(0.01 / dt)),
             on_divergence="nan",
             threads=threads,
         )
         assert traj.q_paper is not None and traj.v_paper is not None
-        for q, v in zip(traj.q_paper, traj.v_paper, strict=True):
-            mode: str = "diverged"
-            phase = locking = ts = math.nan
-            if np.isfinite(q).all():
-                try:
-                    r = analyze(
-                        traj.t,
-                        q[:, i],
-                        q[:, j],
-                        v1=v[:, i],
-                        v2=v[:, j],
-                        method=scenario.method,
-                        window=window,
-                    )
-                    mode, phase, locking = r.mode.value, r.phase_difference_deg, r.locking_value
-                    ts = math.nan if r.time_to_sync_s is None else r.time_to_sync_s
-                except ExochainError:
-                    mode = "unclassified"
-            for key, item in zip(out, (mode, phase, locking, ts), strict=True):
-                out[key].append(item)
+        members = zip(traj.q_paper, traj.v_paper, strict=True)
+        out.extend(_member(traj.t, q, v, scenario, window) for q, v in members)
         bar.update(part.stop - part.start)
     bar.close()
-    shape = (len(ys), len(x.values))
+    modes, phase, locking, ts = zip(*out, strict=True)
+    shape = (len(y.values) if y else 1, len(x.values))
     return SweepResult(
         scenario=scenario,
         x=x,
         y=y,
-        modes=np.array(out["modes"]).reshape(shape),
-        phase_difference_deg=np.array(out["phase"], dtype=float).reshape(shape),
-        locking_value=np.array(out["locking"], dtype=float).reshape(shape),
-        time_to_sync_s=np.array(out["sync"], dtype=float).reshape(shape),
+        modes=np.array(modes).reshape(shape),
+        phase_difference_deg=np.array(phase, dtype=float).reshape(shape),
+        locking_value=np.array(locking, dtype=float).reshape(shape),
+        time_to_sync_s=np.array(ts, dtype=float).reshape(shape),
         t_end=t_end,
         dt=dt,
         integrator=integrator,
     )
 
 
-def _edges(axis: Axis) -> np.ndarray:
-    values = np.log(axis.values) if axis.log else np.array(axis.values)
-    if values.size == 1:
-        edges = values + np.array([-0.5, 0.5])
-    else:
-        mid = (values[1:] + values[:-1]) / 2
-        edges = np.concatenate([[2 * values[0] - mid[0]], mid, [2 * values[-1] - mid[-1]]])
-    return np.exp(edges) if axis.log else edges
-
-
-def _scenario_value(result: SweepResult, axis: Axis) -> float:
-    kind, i = axis.targets[0]
-    values = (
-        result.scenario.force_vector(kind)
-        if kind in FORCE_KINDS
-        else getattr(result.scenario, kind)
-    )
-    return float(values[i])
-
-
-def heatmap_png(result: SweepResult) -> bytes:
-    """The final mode over the grid as a categorical heatmap, PNG bytes.
-
-    A star marks the scenario's own point when it lies inside the grid.
-    """
-    from matplotlib.colors import BoundaryNorm, ListedColormap
-    from matplotlib.figure import Figure
-    from matplotlib.patches import Patch
-
-    codes = np.vectorize(MODES.index)(result.modes)
-    figure = Figure(figsize=(7.2, 5.6 if result.y else 2.6), layout="constrained")
-    ax = figure.subplots()
-    x_edges = _edges(result.x)
-    y_edges = _edges(result.y) if result.y else np.array([0.0, 1.0])
-    cmap = ListedColormap(COLORS)
-    norm = BoundaryNorm(np.arange(len(MODES) + 1) - 0.5, len(MODES))
-    ax.pcolormesh(
-        x_edges, y_edges, codes, cmap=cmap, norm=norm, edgecolors="#ffffff", linewidth=0.3
-    )
-    if result.x.log:
-        ax.set_xscale("log")
-    ax.set_xlabel(result.x.name)
-    point = [
-        _scenario_value(result, result.x),
-        _scenario_value(result, result.y) if result.y else 0.5,
-    ]
-    if result.y:
-        if result.y.log:
-            ax.set_yscale("log")
-        ax.set_ylabel(result.y.name)
-    else:
-        ax.set_yticks([])
-    inside = (
-        x_edges.min() <= point[0] <= x_edges.max() and y_edges.min() <= point[1] <= y_edges.max()
-    )
-    if inside:
-        ax.plot(*point, marker="*", markersize=14, color="white", markeredgecolor="black")
-    present = [m for m in MODES if m in set(result.modes.ravel())]
-    handles = [
-        Patch(facecolor=COLORS[MODES.index(m)], edgecolor="#888888", label=m) for m in present
-    ]
-    if inside:
-        handles.append(
-            Patch(facecolor="white", edgecolor="black", label=f"{result.scenario.name} (star)")
-        )
-    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
-    pair = " vs ".join(result.scenario.pair)
-    ax.set_title(
-        f"{result.scenario.label} ({result.scenario.model}): final mode of {pair}, "
-        f"{result.t_end:g} s runs",
-        fontsize=9,
-    )
-    return png_bytes(figure)
-
-
-def save(result: SweepResult, out: str | Path) -> dict[str, Path]:
-    """Write ``STEM.png`` (heatmap), ``STEM.npz`` and ``STEM.csv`` (the grid) into ``out``.
-
-    Raises:
-        OutputError: The folder or a file cannot be written.
-    """
-    folder = make_folder(out)
-    y_values = np.array(result.y.values if result.y else [math.nan])
-    meta = {
-        "scenario": result.scenario.name,
-        "model": result.scenario.model,
-        "x": result.x.name,
-        "y": result.y.name if result.y else None,
-        "x_targets": result.x.targets,
-        "y_targets": result.y.targets if result.y else None,
-        "pair": result.scenario.pair,
-        "t_end": result.t_end,
-        "dt": result.dt,
-        "integrator": result.integrator,
-        "modes": MODES,
+def _member_arrays(scenario: Scenario, x: Axis, y: Axis | None) -> dict[str, np.ndarray]:
+    """The scenario's q0, v0 and force vectors per grid point, (B, n) each, x varying fastest."""
+    ys = y.values if y else (math.nan,)
+    grid = [(xv, yv) for yv in ys for xv in x.values]
+    base = {
+        k: np.array(scenario.force_vector(k) if k in FORCE_KINDS else getattr(scenario, k))
+        for k in _TARGETS
     }
-    buffer = io.BytesIO()
-    np.savez_compressed(
-        buffer,
-        x=np.array(result.x.values),
-        y=y_values,
-        modes=result.modes.astype(str),
-        phase_difference_deg=result.phase_difference_deg,
-        locking_value=result.locking_value,
-        time_to_sync_s=result.time_to_sync_s,
-        meta=np.array(to_json(meta)),
-    )
-    text = io.StringIO()
-    writer = csv.writer(text, lineterminator="\n")
-    writer.writerow(
-        [
-            result.x.name,
-            result.y.name if result.y else "y",
-            "mode",
-            "phase_difference_deg",
-            "locking_value",
-            "time_to_sync_s",
-        ]
-    )
-    for iy, yv in enumerate(y_values):
-        for ix, xv in enumerate(result.x.values):
-            cells = (result.phase_difference_deg, result.locking_value, result.time_to_sync_s)
-            writer.writerow(
-                [
-                    repr(xv),
-                    "" if math.isnan(yv) else repr(float(yv)),
-                    result.modes[iy, ix],
-                    *("" if math.isnan(c[iy, ix]) else f"{c[iy, ix]:.6g}" for c in cells),
-                ]
-            )
-    paths = {
-        "png": folder / f"{result.stem}.png",
-        "npz": folder / f"{result.stem}.npz",
-        "csv": folder / f"{result.stem}.csv",
-    }
-    data = {"png": heatmap_png(result), "npz": buffer.getvalue(), "csv": text.getvalue().encode()}
-    for kind, path in paths.items():
-        remove_stale(path)
-        write_bytes(path, data[kind])
-    return paths
+    arrays = {k: np.tile(v, (len(grid), 1)) for k, v in base.items()}
+    for b, (xv, yv) in enumerate(grid):
+        for axis, value in ((x, xv), (y, yv)):
+            for kind, i in axis.targets if axis else ():
+                arrays[kind][b, i] = value
+    return arrays
+
+
+def _member(
+    t: np.ndarray,
+    q: np.ndarray,
+    v: np.ndarray,
+    scenario: Scenario,
+    window: tuple[float, float] | None,
+) -> tuple[str, float, float, float]:
+    """Mode, phase difference, locking value and time to sync (NaN: none) of one member."""
+    if not np.isfinite(q).all():
+        return "diverged", math.nan, math.nan, math.nan
+    i, j = (scenario.coords.index(n) for n in scenario.pair)
+    method = scenario.method
+    try:
+        r = analyze(t, q[:, i], q[:, j], v1=v[:, i], v2=v[:, j], method=method, window=window)
+    except ExochainError:
+        return "unclassified", math.nan, math.nan, math.nan
+    ts = math.nan if r.time_to_sync_s is None else r.time_to_sync_s
+    return r.mode.value, r.phase_difference_deg, r.locking_value, ts

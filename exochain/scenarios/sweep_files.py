@@ -1,0 +1,161 @@
+"""The files of a sweep: the heatmap of the final mode, and the grid as ``.npz`` and ``.csv``.
+
+`save` writes ``STEM.png`` (`heatmap_png`: one colour per mode of `exochain.scenarios.sweep.MODES`,
+a star at the scenario's own point), ``STEM.npz`` (the axes, the modes and measures per grid
+point, ``meta`` as JSON) and ``STEM.csv`` (one row per grid point), each atomically.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+from pathlib import Path
+
+import numpy as np
+
+from exochain._io import make_folder, remove_stale, to_json, write_bytes
+from exochain.output.figures import png_bytes
+from exochain.scenarios.scenario import FORCE_KINDS
+from exochain.scenarios.sweep import MODES, Axis, SweepResult
+
+COLORS = ("#2b6cb0", "#e07b39", "#6aa84f", "#bbbbbb", "#f1e6b8", "#222222", "#ffffff")
+
+
+def _edges(axis: Axis) -> np.ndarray:
+    values = np.log(axis.values) if axis.log else np.array(axis.values)
+    if values.size == 1:
+        edges = values + np.array([-0.5, 0.5])
+    else:
+        mid = (values[1:] + values[:-1]) / 2
+        edges = np.concatenate([[2 * values[0] - mid[0]], mid, [2 * values[-1] - mid[-1]]])
+    return np.exp(edges) if axis.log else edges
+
+
+def _scenario_value(result: SweepResult, axis: Axis) -> float:
+    kind, i = axis.targets[0]
+    scenario = result.scenario
+    values = scenario.force_vector(kind) if kind in FORCE_KINDS else getattr(scenario, kind)
+    return float(values[i])
+
+
+def heatmap_png(result: SweepResult) -> bytes:
+    """The final mode over the grid as a categorical heatmap, PNG bytes.
+
+    A star marks the scenario's own point when it lies inside the grid.
+    """
+    from matplotlib.colors import BoundaryNorm, ListedColormap
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Patch
+
+    codes = np.vectorize(MODES.index)(result.modes)
+    figure = Figure(figsize=(7.2, 5.6 if result.y else 2.6), layout="constrained")
+    ax = figure.subplots()
+    x_edges = _edges(result.x)
+    y_edges = _edges(result.y) if result.y else np.array([0.0, 1.0])
+    cmap = ListedColormap(COLORS)
+    norm = BoundaryNorm(np.arange(len(MODES) + 1) - 0.5, len(MODES))
+    ax.pcolormesh(
+        x_edges, y_edges, codes, cmap=cmap, norm=norm, edgecolors="#ffffff", linewidth=0.3
+    )
+    if result.x.log:
+        ax.set_xscale("log")
+    ax.set_xlabel(result.x.name)
+    point = [
+        _scenario_value(result, result.x),
+        _scenario_value(result, result.y) if result.y else 0.5,
+    ]
+    if result.y:
+        if result.y.log:
+            ax.set_yscale("log")
+        ax.set_ylabel(result.y.name)
+    else:
+        ax.set_yticks([])
+    inside = (
+        x_edges.min() <= point[0] <= x_edges.max() and y_edges.min() <= point[1] <= y_edges.max()
+    )
+    if inside:
+        ax.plot(*point, marker="*", markersize=14, color="white", markeredgecolor="black")
+    present = [m for m in MODES if m in set(result.modes.ravel())]
+    handles = [
+        Patch(facecolor=COLORS[MODES.index(m)], edgecolor="#888888", label=m) for m in present
+    ]
+    if inside:
+        handles.append(
+            Patch(facecolor="white", edgecolor="black", label=f"{result.scenario.name} (star)")
+        )
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
+    pair = " vs ".join(result.scenario.pair)
+    ax.set_title(
+        f"{result.scenario.label} ({result.scenario.model}): final mode of {pair}, "
+        f"{result.t_end:g} s runs",
+        fontsize=9,
+    )
+    return png_bytes(figure)
+
+
+def save(result: SweepResult, out: str | Path) -> dict[str, Path]:
+    """Write ``STEM.png`` (heatmap), ``STEM.npz`` and ``STEM.csv`` (the grid) into ``out``.
+
+    Raises:
+        OutputError: The folder or a file cannot be written.
+    """
+    folder = make_folder(out)
+    y_values = np.array(result.y.values if result.y else [math.nan])
+    meta = {
+        "scenario": result.scenario.name,
+        "model": result.scenario.model,
+        "x": result.x.name,
+        "y": result.y.name if result.y else None,
+        "x_targets": result.x.targets,
+        "y_targets": result.y.targets if result.y else None,
+        "pair": result.scenario.pair,
+        "t_end": result.t_end,
+        "dt": result.dt,
+        "integrator": result.integrator,
+        "modes": MODES,
+    }
+    buffer = io.BytesIO()
+    np.savez_compressed(
+        buffer,
+        x=np.array(result.x.values),
+        y=y_values,
+        modes=result.modes.astype(str),
+        phase_difference_deg=result.phase_difference_deg,
+        locking_value=result.locking_value,
+        time_to_sync_s=result.time_to_sync_s,
+        meta=np.array(to_json(meta)),
+    )
+    text = io.StringIO()
+    writer = csv.writer(text, lineterminator="\n")
+    writer.writerow(
+        [
+            result.x.name,
+            result.y.name if result.y else "y",
+            "mode",
+            "phase_difference_deg",
+            "locking_value",
+            "time_to_sync_s",
+        ]
+    )
+    for iy, yv in enumerate(y_values):
+        for ix, xv in enumerate(result.x.values):
+            cells = (result.phase_difference_deg, result.locking_value, result.time_to_sync_s)
+            writer.writerow(
+                [
+                    repr(xv),
+                    "" if math.isnan(yv) else repr(float(yv)),
+                    result.modes[iy, ix],
+                    *("" if math.isnan(c[iy, ix]) else f"{c[iy, ix]:.6g}" for c in cells),
+                ]
+            )
+    paths = {
+        "png": folder / f"{result.stem}.png",
+        "npz": folder / f"{result.stem}.npz",
+        "csv": folder / f"{result.stem}.csv",
+    }
+    data = {"png": heatmap_png(result), "npz": buffer.getvalue(), "csv": text.getvalue().encode()}
+    for kind, path in paths.items():
+        remove_stale(path)
+        write_bytes(path, data[kind])
+    return paths
