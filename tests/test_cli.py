@@ -2,7 +2,9 @@ from __future__ import annotations
 
 import pytest
 
+import exochain
 from exochain.cli import main
+from exochain.scenarios import sweep
 
 
 def test_equations_prints_the_residual_and_exits_zero(capsys: pytest.CaptureFixture[str]) -> None:
@@ -41,3 +43,23 @@ def test_bad_input_exits_non_zero_with_one_line(
 def test_urdf_check_passes_on_a_clean_checkout(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["urdf", "--check"]) == 0
     assert "up to date" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("argv", "accepted"),
+    [
+        (["run", "--model", "model1", "--out", "x"], exochain.INTEGRATORS),
+        (["sweep", "fig3", "--x", "c_x=10,20"], sweep.INTEGRATORS),
+    ],
+)
+def test_integrator_choices_are_the_simulations(
+    argv: list[str], accepted: tuple[str, ...], capsys: pytest.CaptureFixture[str]
+) -> None:
+    with pytest.raises(SystemExit) as info:
+        main([*argv, "--integrator", "euler"])
+    assert info.value.code == 2
+    err = capsys.readouterr().err
+    assert "invalid choice: 'euler'" in err
+    listed = err.split("choose from")[1].replace("'", "").strip(" )\n").split(", ")
+    assert listed == list(accepted)
+    assert sweep.INTEGRATORS == ("semi-implicit", "implicit-damping", "rk4")  # no reference

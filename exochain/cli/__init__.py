@@ -1,0 +1,46 @@
+"""The ``exochain`` command line: ``main(argv)`` is registered in ``[project.scripts]``.
+
+Each subcommand is a module of `exochain.cli.commands` (its parser options and its handler);
+`exochain.cli.commands.COMMANDS` lists them once, in the order ``exochain --help`` shows.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable, Sequence
+
+from exochain.cli.commands import COMMANDS
+from exochain.errors import ExochainError
+
+
+def parser() -> argparse.ArgumentParser:
+    """Return the parser of the ``exochain`` command and its subcommands."""
+    main_parser = argparse.ArgumentParser(
+        prog="exochain",
+        description="Dynamics and synchronization of human-plus-exoskeleton kinematic chains.",
+    )
+    commands = main_parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for command in COMMANDS:
+        sub = commands.add_parser(command.NAME, help=command.HELP, description=command.DESCRIPTION)
+        command.configure(sub)
+        sub.set_defaults(handle=command.handle)
+    return main_parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the exit code (0 on success, 1 on a handled error)."""
+    args = parser().parse_args(argv)
+    handle: Callable[[argparse.Namespace], int] = args.handle
+    try:
+        return handle(args)
+    except ExochainError as exc:
+        print(f"exochain: error: {exc}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("exochain: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,35 @@
+"""``exochain equations``: print the closed-form equations of motion of a planar chain."""
+
+from __future__ import annotations
+
+import argparse
+
+from exochain.cli.options import parse_params
+from exochain.dynamics.closed_form import closed_form, describe, format_equations, require_exact
+from exochain.models.loading import load_model
+
+NAME = "equations"
+HELP = "print the closed-form equations of motion of a planar chain"
+DESCRIPTION: str | None = None
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    """Add the model, ``--coords``, ``--latex`` and ``--set``."""
+    parser.add_argument("model", help="model1, model2, model3, or a .urdf/.urdf.xacro path")
+    parser.add_argument("--coords", choices=("paper", "joint"), default="paper")
+    parser.add_argument("--latex", action="store_true", help="print LaTeX (aligned)")
+    parser.add_argument(
+        "--set", action="append", default=[], metavar="NAME=VALUE", help="a model parameter"
+    )
+
+
+def handle(args: argparse.Namespace) -> int:
+    """Identify and print the equations; fail unless the identification is exact."""
+    chain = load_model(args.model, **parse_params(args.set))
+    form = closed_form(chain, coords=args.coords)
+    print(f"# {chain.name}: equations of motion identified from Pinocchio")
+    for line in describe(form).splitlines():
+        print(f"# {line}")
+    print(format_equations(form, latex=args.latex))
+    require_exact(form)
+    return 0

@@ -1,0 +1,47 @@
+"""``exochain play``: play a scenario or a reproduced ``.npz`` in a browser (a page or a server)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from exochain.output import playback, server
+from exochain.scenarios.reproduce import read_npz
+from exochain.scenarios.scenario_run import run_scenario
+
+NAME = "play"
+HELP = "play a scenario or a reproduced .npz in a browser"
+DESCRIPTION: str | None = None
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    """Add the source, ``--html`` or ``--serve``, and the playback options."""
+    parser.add_argument("source", help="a scenario name, a .toml path, or a NAME.npz of reproduce")
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument("--html", metavar="OUT.html", help="write a page (default: ./NAME.html)")
+    where.add_argument("--serve", action="store_true", help="serve on localhost until Ctrl-C")
+    parser.add_argument("--fps", type=float, default=30.0, help="frame rate (30)")
+    parser.add_argument("--speed", type=float, default=1.0, help="simulation seconds per second")
+    parser.add_argument("--port", type=int, help="web port of --serve (default: the first free)")
+    parser.add_argument("--open", action="store_true", help="open a browser (with --serve)")
+
+
+def handle(args: argparse.Namespace) -> int:
+    """Read the ``.npz`` or run the scenario; write its page or serve it."""
+    source = str(args.source)
+    if source.endswith(".npz"):
+        chain, traj = read_npz(source)
+        name = Path(source).stem
+    else:
+        run = run_scenario(source)
+        chain, traj, name = run.chain, run.trajectory, run.scenario.name
+    if args.serve:
+        server.serve(
+            chain, traj, port=args.port, fps=args.fps, speed=args.speed, open_browser=args.open
+        )
+        return 0
+    path = playback.to_html(
+        chain, traj, args.html or f"{name}.html", fps=args.fps, speed=args.speed
+    )
+    print(f"wrote {path}")
+    return 0

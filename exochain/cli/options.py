@@ -1,0 +1,36 @@
+"""Option values shared by the subcommands: ``--set NAME=VALUE`` and ``NAME=NUMBER`` lists."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from exochain.errors import ExochainError
+
+
+def parse_params(items: Sequence[str]) -> dict[str, Any]:
+    """``--set`` items ``NAME=VALUE`` as keywords: numbers as floats, anything else as text."""
+    params: dict[str, Any] = {}
+    for item in items:
+        name, sep, text = item.partition("=")
+        if not sep or not name:
+            raise ExochainError(f"--set {item!r}: accepted: NAME=VALUE, e.g. --set m1=12.5")
+        try:
+            params[name] = float(text)
+        except ValueError:
+            params[name] = text
+    return params
+
+
+def assignments(option: str, items: Sequence[str]) -> dict[str, float]:
+    """``["a=1,b=2", "c=3"]`` as ``{"a": 1.0, "b": 2.0, "c": 3.0}``."""
+    values: dict[str, float] = {}
+    for item in (part for text in items for part in text.split(",") if part):
+        name, sep, text = item.partition("=")
+        try:
+            values[name] = float(text)
+        except ValueError:
+            name = ""
+        if not sep or not name:
+            raise ExochainError(f"{option} {item!r}: accepted: NAME=NUMBER[,NAME=NUMBER...]")
+    return values
