@@ -173,15 +173,7 @@ def run(
         OutputError: The folder or a file cannot be written.
     """
     names = chain.coordinate_names(coords)  # raises CoordinatesError for a non-planar chain
-    if pair is None and coords == "paper":
-        pair = default_pair(chain)
-    if pair is not None:
-        for label in pair:
-            if label not in names:
-                raise ParameterError(
-                    f"pair names coordinate {label!r}, which {chain.name} does not have in "
-                    f"{coords} coordinates; accepted: {', '.join(names)}"
-                )
+    pair = _pair(chain, pair, coords)
     if coords == "paper":
         q_default, v_default = default_state(chain, pair)
     else:
@@ -198,14 +190,7 @@ def run(
         integrator=integrator,
         coords=coords,
     )
-    sync_result, sync_error = None, None
-    if pair is not None:
-        q, v = _series(traj)
-        i, j = (names.index(p) for p in pair)
-        try:
-            sync_result = analyze(traj.t, q[:, i], q[:, j], v1=v[:, i], v2=v[:, j], method=method)
-        except ExochainError as exc:
-            sync_error = str(exc)
+    sync_result, sync_error = _sync(traj, names, pair, method)
     exo = None
     if coords == "paper" and spec(chain).pairs:
         exo = comfort(chain, traj, actuators=actuators, method=method)
@@ -244,6 +229,34 @@ def run_limb(
     """
     chain = mount(urdf, keep, base=base, **dict(mount_options or {}))
     return run(chain, out=out, **options)
+
+
+def _pair(chain: Chain, pair: tuple[str, str] | None, coords: str) -> tuple[str, str] | None:
+    """The pair given (checked against the coordinates) or, in paper coordinates, the default."""
+    names = chain.coordinate_names(coords)
+    if pair is None and coords == "paper":
+        pair = default_pair(chain)
+    for label in pair or ():
+        if label not in names:
+            raise ParameterError(
+                f"pair names coordinate {label!r}, which {chain.name} does not have in "
+                f"{coords} coordinates; accepted: {', '.join(names)}"
+            )
+    return pair
+
+
+def _sync(
+    traj: Trajectory, names: Sequence[str], pair: tuple[str, str] | None, method: str
+) -> tuple[SyncResult | None, str | None]:
+    """The pair's synchronization, or why it cannot be classified (None, None: no pair)."""
+    if pair is None:
+        return None, None
+    q, v = _series(traj)
+    i, j = (list(names).index(p) for p in pair)
+    try:
+        return analyze(traj.t, q[:, i], q[:, j], v1=v[:, i], v2=v[:, j], method=method), None
+    except ExochainError as exc:
+        return None, str(exc)
 
 
 def _coords(traj: Trajectory) -> str:
