@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from exochain._io import write_text
 from exochain.models import _resources, _xacro
 from exochain.models.loading import builtin_path
 
@@ -21,7 +22,10 @@ def regenerate(*, check: bool = False, folder: Path | None = None) -> list[Path]
         folder: Where the sources lie (default: exochain's ``urdf/``).
 
     Returns:
-        The URDF files that were stale (with ``check``) or rewritten (without).
+        The URDF files that were stale (with ``check``) or rewritten (without, atomically).
+
+    Raises:
+        OutputError: A URDF cannot be written.
     """
     folder = folder or _resources.urdf_dir()
     changed = []
@@ -31,5 +35,5 @@ def regenerate(*, check: bool = False, folder: Path | None = None) -> list[Path]
         if not target.is_file() or target.read_text(encoding="utf-8") != text:
             changed.append(target)
             if not check:
-                target.write_text(text, encoding="utf-8")
+                write_text(target, text)
     return changed
