@@ -16,7 +16,8 @@ import pytest
 from exochain.cli import main
 from exochain.scenarios.scenario import Scenario, ScenarioError, load_scenario
 from exochain.scenarios.scenario_run import run_scenario
-from exochain.scenarios.sweep import MODES, Axis, parse_axis, resolve, save, sweep
+from exochain.scenarios.sweep import MODES, Axis, parse_axis, resolve, sweep
+from exochain.scenarios.sweep_files import save
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
@@ -101,6 +102,20 @@ def test_members_equal_single_runs(fig3: Scenario) -> None:
             np.testing.assert_allclose(
                 result.locking_value[iy, ix], single.sync.locking_value, atol=1e-9
             )
+
+
+def test_the_reference_integrator_sweeps_member_by_member(fig3: Scenario) -> None:
+    short = dataclasses.replace(fig3, t_end=12.0, integrator="reference")
+    x = parse_axis(short, "c_x=100,1000")
+    result = sweep(short, x, integrator="reference", progress=False)
+    for ix, c_x in enumerate(x.values):
+        single = run_scenario(dataclasses.replace(short, stiffness=(c_x, *short.stiffness[1:])))
+        assert result.modes[0, ix] == single.sync.mode.value
+        np.testing.assert_allclose(
+            result.phase_difference_deg[0, ix], single.sync.phase_difference_deg, atol=1e-6
+        )
+    with pytest.raises(ScenarioError, match="accepted: semi-implicit, implicit-damping, rk4"):
+        sweep(fig3, x, integrator="euler", progress=False)
 
 
 def test_divergence_and_no_oscillation_are_recorded(fig3: Scenario) -> None:
