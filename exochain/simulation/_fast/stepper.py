@@ -13,9 +13,9 @@ one Python function around that code and runs the loop:
 - a batch checks every step, a cheap test before the exact one, parks diverged members as the
   general loop does, and stages its records time-major (`_Stage`).
 
-The results are those of the general loop (``tests/test_fast_path.py``; a zero may carry the
-other sign, see `fused`). Anything else (`UserForce`, `Strap`, subclasses that change a law,
-``nq != nv``, another integrator or ABA) takes the general loop.
+The results are those of the general loop (``tests/simulation/test_fast_path.py``; a zero may
+carry the other sign, see `fused`). Anything else (`UserForce`, `Strap`, subclasses that change
+a law, ``nq != nv``, another integrator or ABA) takes the general loop.
 """
 
 from __future__ import annotations

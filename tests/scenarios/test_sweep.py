@@ -19,7 +19,7 @@ from exochain.scenarios.scenario_run import run_scenario
 from exochain.scenarios.sweep import MODES, Axis, parse_axis, resolve, sweep
 from exochain.scenarios.sweep_files import save
 
-EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
 
 @pytest.fixture(scope="module")

@@ -7,7 +7,7 @@ from exochain import load_model
 from exochain.dynamics.matrix_form import matrix_form
 from exochain.dynamics.terms import bias
 from tests.conftest import random_states
-from tests.test_dynamics import CASES
+from tests.dynamics.test_terms import CASES
 
 
 @pytest.mark.parametrize("name", list(CASES))

@@ -6,7 +6,7 @@ import pytest
 from exochain import load_model
 from exochain.dynamics.closed_form import Basis, closed_form, format_equations
 from tests.conftest import NON_PLANAR_URDF
-from tests.test_dynamics import MODEL1, MODEL2, MODEL3
+from tests.dynamics.test_terms import MODEL1, MODEL2, MODEL3
 
 G = 9.81
 

@@ -14,7 +14,7 @@ from PIL import Image
 
 import exochain
 from exochain.output.playback import to_html
-from tests.test_playback import human_path, swing
+from tests.output.test_playback import human_path, swing
 
 SIZE = (800, 600)
 SCENE = np.s_[:, :540]  # the 3D pane left of meshcat's control panel (245 px at the right)
