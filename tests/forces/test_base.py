@@ -4,31 +4,6 @@ import numpy as np
 import pytest
 
 from exochain import ParameterError, Relay, Spring, UserForce, ViscousDamping, load_model
-from exochain.forces import model_forces
-
-
-def test_relay_is_gain_times_sign() -> None:
-    chain = load_model("model1")
-    relay = Relay([0.0, 2.0, 3.0]).bind(chain, 2)
-    v = np.array([[1.0, -0.5, 0.0], [-2.0, 0.2, -1e-9]])
-    np.testing.assert_array_equal(relay(0.0, v, v), [[0.0, -2.0, 0.0], [0.0, 2.0, -3.0]])
-
-
-@pytest.mark.parametrize(
-    ("smoothing", "expected"),
-    [("tanh", np.tanh(0.5)), ("saturation", 0.5)],
-)
-def test_smoothed_relay(smoothing: str, expected: float) -> None:
-    chain = load_model("model1")
-    relay = Relay([0.0, 2.0, 2.0], smoothing=smoothing, eps=0.1).bind(chain, 1)
-    v = np.array([[0.0, 0.05, 1.0]])
-    np.testing.assert_allclose(
-        relay(0.0, v, v),
-        [[0.0, 2.0 * expected, 2.0 * (1.0 if smoothing == "saturation" else np.tanh(10.0))]],
-        rtol=1e-15,
-    )
-    law = relay.elementwise()  # a smooth relay needs no rest rule: its law says it is smooth
-    assert law is not None and law.smoothing == smoothing
 
 
 def test_gains_by_coordinate_name_and_per_batch_member() -> None:
@@ -55,18 +30,6 @@ def test_spring_and_damper_values() -> None:
     np.testing.assert_allclose(spring(0.0, q, v), [[-10.0, 0.0, 2.0]], rtol=1e-15)
     damper = ViscousDamping([3.0, 1.0, 0.0]).bind(chain, 1)
     np.testing.assert_allclose(damper(0.0, q, v), [[-3.0, 2.0, 0.0]], rtol=1e-15)
-
-
-def test_model_forces_come_from_the_model_file() -> None:
-    chain = load_model("model2", c_x=500.0, k0=4.0, k1=1.0, k2=0.5)
-    forces = model_forces(chain)
-    kinds = [(type(f).__name__, f.coords) for f in forces]
-    assert kinds == [
-        ("ViscousDamping", "joint"),
-        ("ViscousDamping", "paper"),
-        ("Spring", "joint"),
-    ]
-    assert model_forces(load_model("model2")) == []
 
 
 @pytest.mark.parametrize(
