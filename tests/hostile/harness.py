@@ -1,0 +1,89 @@
+"""The hostile-input harness: run the CLI on a bad input as a user would, check it failed cleanly.
+
+Each corpus file (``tests/hostile/test_*.py``) lists cases: a CLI argument list (with
+``{dir}`` standing for a scratch folder holding the case's files, ``{out}`` for the output
+folder) and the fragment the one-line error must contain. `run_hostile` runs ``python -m
+exochain`` in a subprocess (so a traceback, an exit code or a stray file cannot hide behind
+pytest), then checks:
+
+- the exit code is non-zero and stderr holds exactly one line, ``exochain: error: ...``, with
+  the expected fragment, and no ``Traceback``;
+- nothing was written outside ``{out}`` (the scratch folder and the working folder keep their
+  files), and nothing half-done inside it (no ``.part`` temporary, no empty file);
+- the marker file a payload would create (``{dir}/PWNED``) does not exist.
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[2]
+MARKER = "PWNED"
+
+
+@dataclass(frozen=True)
+class Case:
+    """One hostile input.
+
+    Attributes:
+        argv: The CLI arguments; ``{dir}`` and ``{out}`` are replaced by the case's folders.
+        fragment: What the one-line error must say (the bad value, what is accepted).
+        files: Files to write into ``{dir}`` first, by name (text or bytes).
+        env: Extra environment variables.
+    """
+
+    argv: Sequence[str]
+    fragment: str
+    files: dict[str, str | bytes] = field(default_factory=dict)
+    env: dict[str, str] = field(default_factory=dict)
+
+
+def _snapshot(folder: Path) -> dict[str, int]:
+    return {str(p.relative_to(folder)): p.stat().st_size for p in folder.rglob("*") if p.is_file()}
+
+
+def run_hostile(case: Case, tmp_path: Path, *, timeout: float = 120.0) -> str:
+    """Run ``case`` and check that it failed cleanly; return its error line."""
+    scratch, out, cwd = tmp_path / "case", tmp_path / "out", tmp_path / "cwd"
+    for folder in (scratch, cwd):
+        folder.mkdir()
+    for name, content in case.files.items():
+        path = scratch / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        if isinstance(content, bytes):
+            path.write_bytes(content)
+        else:
+            path.write_text(content.replace("{dir}", str(scratch)), encoding="utf-8")
+    before = {folder: _snapshot(folder) for folder in (scratch, cwd)}
+    argv = [a.replace("{dir}", str(scratch)).replace("{out}", str(out)) for a in case.argv]
+    env = {**os.environ, "PYTHONPATH": str(REPO), **case.env}
+    result = subprocess.run(
+        [sys.executable, "-m", "exochain", *argv],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        check=False,
+    )
+    err = result.stderr.strip()
+    context = f"argv={argv}\nstdout={result.stdout[-2000:]}\nstderr={result.stderr[-4000:]}"
+    assert result.returncode != 0, f"exit code 0 on hostile input\n{context}"
+    assert "Traceback" not in result.stderr, f"a traceback reached the user\n{context}"
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert len(lines) == 1, f"the error is not one line\n{context}"
+    assert lines[0].startswith("exochain") and ": error: " in lines[0], context
+    assert case.fragment in lines[0], f"expected {case.fragment!r} in the error\n{context}"
+    assert not (scratch / MARKER).exists(), f"the payload ran: {MARKER} was created\n{context}"
+    for folder, files in before.items():
+        assert _snapshot(folder) == files, f"files changed outside --out in {folder}\n{context}"
+    if out.exists():
+        for path in out.rglob("*"):
+            assert ".part" not in path.name, f"a temporary was left: {path}\n{context}"
+            assert not (path.is_file() and path.stat().st_size == 0), f"empty file {path}"
+    return lines[0]
