@@ -1,1 +1,7 @@
-"""scenarios."""
+"""Scenarios: the paper's figures and the user's studies, from a file to results on disk.
+
+Owns the scenario files (`scenario`: TOML, with the paper's claim; `data/`: Figs 2-10), their
+runs (`scenario_run`), `reproduce` (every figure: PNG, JSON, npz, HTML, summary), sweeps over
+one or two parameters (`sweep`, `sweep_files`) and free runs of any model (`run`). Imports
+everything below it; only the CLI imports it.
+"""
