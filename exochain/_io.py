@@ -105,6 +105,8 @@ def make_folder(path: str | os.PathLike[str]) -> Path:
         OutputError: It cannot be created (e.g. a file is in the way).
     """
     folder = Path(path)
+    if folder.exists() and not folder.is_dir():
+        raise OutputError(f"output folder {str(folder)!r} is a file; accepted: a folder")
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:

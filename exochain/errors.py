@@ -36,3 +36,7 @@ class PlaybackError(ExochainError):
 
 class OutputError(ExochainError):
     """An output file or folder cannot be written; the message names the path and the reason."""
+
+
+class LimitError(ExochainError):
+    """Work that cannot fit (memory) was refused before it allocated; the message says how much."""

@@ -17,7 +17,13 @@ PACKAGE = Path(__file__).resolve().parent.parent / "exochain"
 
 # The data flow, from the bottom up: a module may import its own layer and those below.
 LAYERS = (
-    ("exochain.errors", "exochain._io", "exochain.elements", "exochain.coordinates"),
+    (
+        "exochain.errors",
+        "exochain._io",
+        "exochain.limits",
+        "exochain.elements",
+        "exochain.coordinates",
+    ),
     ("exochain.chain",),
     ("exochain.models",),
     ("exochain.dynamics",),

@@ -9,14 +9,23 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Callable, Sequence
+from typing import NoReturn
 
 from exochain.cli.commands import COMMANDS
 from exochain.errors import ExochainError
 
 
+class Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line: what is wrong, and where help is."""
+
+    def error(self, message: str) -> NoReturn:
+        """Print ``PROG: error: MESSAGE (see 'PROG --help')`` and exit with code 2."""
+        self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
+
+
 def parser() -> argparse.ArgumentParser:
     """Return the parser of the ``exochain`` command and its subcommands."""
-    main_parser = argparse.ArgumentParser(
+    main_parser = Parser(
         prog="exochain",
         description="Dynamics and synchronization of human-plus-exoskeleton kinematic chains.",
     )

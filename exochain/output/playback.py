@@ -93,8 +93,7 @@ def build_animation(
         PlaybackError: The trajectory does not match the chain, is empty or not finite, a bad
             ``fps`` or ``speed``, or a visual geometry (a mesh file) cannot be loaded.
     """
-    fps = _number("fps", fps, 1.0, 120.0)
-    speed = _number("speed", speed, 0.0, math.inf)
+    fps, speed = check_timing(fps=fps, speed=speed)
     times, q = _resample(chain, traj, fps, speed)
     geoms = chain.visual_model.geometryObjects
     if len(times) * len(geoms) > _MAX_KEYFRAMES:
@@ -189,6 +188,15 @@ class _Unscaled:
         norms = np.linalg.norm(matrix[:3, :3], axis=0)
         matrix[:3, :3] /= np.where(norms > 0, norms, 1.0)
         self.node.set_transform(matrix)  # type: ignore[attr-defined]
+
+
+def check_timing(*, fps: object, speed: object = 1.0) -> tuple[float, float]:
+    """Return a playback's frame rate (1 to 120 per s) and speed (> 0) as floats.
+
+    Raises:
+        PlaybackError: A value out of range or not a number (checked before any work).
+    """
+    return _number("fps", fps, 1.0, 120.0), _number("speed", speed, 0.0, math.inf)
 
 
 def _number(name: str, value: object, low: float, high: float) -> float:

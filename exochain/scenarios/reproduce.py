@@ -302,6 +302,8 @@ def reproduce(
     from tqdm import tqdm
 
     names = select(only)
+    if html:
+        playback.check_timing(fps=fps)
     folder = make_folder(out)
     rows: list[Row] = []
     with tqdm(names, desc="reproduce", unit="figure", file=sys.stderr, disable=not progress) as bar:

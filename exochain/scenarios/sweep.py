@@ -23,9 +23,10 @@ import numpy as np
 from exochain.analysis.sync import SyncMode, analyze
 from exochain.errors import ExochainError, ScenarioError
 from exochain.forces import Relay, Spring, ViscousDamping
+from exochain.limits import check_memory
 from exochain.scenarios.scenario import FORCE_KINDS, SYMBOLS, Scenario
 from exochain.scenarios.scenario_run import load_chain
-from exochain.simulation import INTEGRATORS, simulate_batch
+from exochain.simulation import INTEGRATORS, SimulationOptions, simulate_batch
 
 MODES = (*(m.value for m in SyncMode), "diverged", "unclassified")
 _TARGETS = ("q0", "v0", *FORCE_KINDS)
@@ -87,6 +88,7 @@ def parse_axis(scenario: Scenario, spec: str) -> Axis:
             start, stop, num = float(parts[0]), float(parts[1]), int(parts[2])
             if num < 1 or (log and not (start > 0 and stop > 0)):
                 raise ValueError
+            check_memory(num * 40.0, what=f"sweep axis {spec!r}", remedy="fewer values (NUM)")
             values = np.geomspace(start, stop, num) if log else np.linspace(start, stop, num)
         else:
             values = np.array([float(v) for v in grid.split(",")])
@@ -96,6 +98,7 @@ def parse_axis(scenario: Scenario, spec: str) -> Axis:
         ) from None
     if not np.all(np.isfinite(values)):
         raise ScenarioError(f"sweep axis {spec!r}: non-finite values")
+
     return Axis(name=name, targets=targets, values=tuple(float(v) for v in values), log=log)
 
 
@@ -168,27 +171,25 @@ def sweep(
     """
     from tqdm import tqdm
 
-    if integrator not in INTEGRATORS:
-        raise ScenarioError(f"sweep integrator {integrator!r}: accepted: {', '.join(INTEGRATORS)}")
-    t_end = scenario.t_end if t_end is None else float(t_end)
+    t_end = scenario.t_end if t_end is None else t_end
+    size = _check(x, y, integrator=integrator, t_end=t_end, dt=dt, threads=threads)
     window = scenario.window if scenario.window and scenario.window[1] <= t_end else None
-    arrays = _member_arrays(scenario, x, y)
-    size = len(arrays["q0"])
     chain = load_chain(scenario)
     out: list[tuple[str, float, float, float]] = []
     bar = tqdm(
         total=size, desc=f"sweep {scenario.name}", unit="run", file=sys.stderr, disable=not progress
     )
     for lo in range(0, size, chunk):
-        part = slice(lo, min(lo + chunk, size))
+        part = range(lo, min(lo + chunk, size))
+        arrays = _member_arrays(scenario, x, y, part)
         traj = simulate_batch(
             chain,
-            arrays["q0"][part],
-            arrays["v0"][part],
+            arrays["q0"],
+            arrays["v0"],
             forces=[
-                Relay(arrays["relay"][part]),
-                ViscousDamping(arrays["damping"][part]),
-                Spring(arrays["stiffness"][part]),
+                Relay(arrays["relay"]),
+                ViscousDamping(arrays["damping"]),
+                Spring(arrays["stiffness"]),
             ],
             t_end=t_end,
             dt=dt,
@@ -219,10 +220,40 @@ def sweep(
     )
 
 
-def _member_arrays(scenario: Scenario, x: Axis, y: Axis | None) -> dict[str, np.ndarray]:
-    """The scenario's q0, v0 and force vectors per grid point, (B, n) each, x varying fastest."""
+def _check(
+    x: Axis, y: Axis | None, *, integrator: str, t_end: float, dt: float, threads: int
+) -> int:
+    """Check a sweep's options before any work; return its number of members."""
+    if integrator not in INTEGRATORS:
+        raise ScenarioError(f"sweep integrator {integrator!r}: accepted: {', '.join(INTEGRATORS)}")
+    SimulationOptions(t_end=t_end, dt=dt)  # raises on a bad duration or step
+    if isinstance(threads, bool) or not isinstance(threads, int | np.integer) or threads < 1:
+        raise ScenarioError(f"threads={threads!r}: accepted: an integer >= 1")
+    if y is not None and set(x.targets) & set(y.targets):
+        raise ScenarioError(
+            f"sweep axes {x.name!r} and {y.name!r} set the same parameter; accepted: two axes "
+            "over different parameters"
+        )
+    size = len(x.values) * (len(y.values) if y else 1)
+    # Per member: its mode (a short text in a list), three floats, the grid's share.
+    check_memory(
+        size * 160.0,
+        what=f"a sweep of {size:,} members",
+        remedy="fewer values per axis (NUM), or a coarser grid",
+    )
+    return size
+
+
+def _member_arrays(
+    scenario: Scenario, x: Axis, y: Axis | None, members: range
+) -> dict[str, np.ndarray]:
+    """The scenario's q0, v0 and force vectors of some grid points, (B, n) each.
+
+    Grid point ``b`` is ``x.values[b % nx]``, ``y.values[b // nx]``: x varies fastest.
+    """
     ys = y.values if y else (math.nan,)
-    grid = [(xv, yv) for yv in ys for xv in x.values]
+    nx = len(x.values)
+    grid = [(x.values[b % nx], ys[b // nx]) for b in members]
     base = {
         k: np.array(scenario.force_vector(k) if k in FORCE_KINDS else getattr(scenario, k))
         for k in _TARGETS

@@ -17,6 +17,7 @@ import pinocchio as pin
 from exochain.chain import Chain, check_coords
 from exochain.errors import ParameterError
 from exochain.forces import Force
+from exochain.limits import check_memory
 from exochain.simulation.guard import Guard
 from exochain.simulation.integrators import Integrator, Records, Run, integrator_for
 from exochain.simulation.options import SimulationOptions
@@ -101,6 +102,20 @@ def trajectory_from(
     )
 
 
+def _check_memory(options: SimulationOptions, *, batch: int, nq: int, nv: int) -> None:
+    """Refuse a run whose records cannot fit, before they are allocated."""
+    # q, v, tau and the paper q, v; kinetic, potential and work: 8 bytes each.
+    per_record = 8 * batch * (nq + 4 * nv + 3)
+    check_memory(
+        float(options.records) * per_record,
+        what=f"a run of {options.records:,} records x {batch} member(s)",
+        remedy=(
+            f"record less often (record_every, now {options.record_every}), "
+            "a shorter t_end, or fewer members"
+        ),
+    )
+
+
 def run(
     system: System,
     q: np.ndarray,
@@ -120,6 +135,7 @@ def run(
         )
     guard = Guard(chain, options.dt, options.on_divergence)
     guard.check_inside(q)
+    _check_memory(options, batch=q.shape[0], nq=chain.nq, nv=chain.nv)
     records = Records.allocate(
         options, batch=q.shape[0], nq=chain.nq, nv=chain.nv, work=integrator.integrates_work
     )

@@ -2,9 +2,11 @@
 
 Each corpus file (``tests/hostile/test_*.py``) lists cases: a CLI argument list (with
 ``{dir}`` standing for a scratch folder holding the case's files, ``{out}`` for the output
-folder) and the fragment the one-line error must contain. `run_hostile` runs ``python -m
-exochain`` in a subprocess (so a traceback, an exit code or a stray file cannot hide behind
-pytest), then checks:
+folder) and the fragment the one-line error must contain. `run_hostile` runs the CLI's
+``main(argv)`` in this process, in a scratch working folder, with stderr captured (any
+exception escaping ``main`` fails the case: it would be a traceback), or with
+``isolated=True`` ``python -m exochain`` in a subprocess (exit code and stderr as a user
+sees them, import-time failures included). Then it checks:
 
 - the exit code is non-zero and stderr holds exactly one line, ``exochain: error: ...``, with
   the expected fragment, and no ``Traceback``;
@@ -15,12 +17,16 @@ pytest), then checks:
 
 from __future__ import annotations
 
+import contextlib
+import io
 import os
 import subprocess
 import sys
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from exochain.cli import main
 
 REPO = Path(__file__).resolve().parents[2]
 MARKER = "PWNED"
@@ -47,7 +53,42 @@ def _snapshot(folder: Path) -> dict[str, int]:
     return {str(p.relative_to(folder)): p.stat().st_size for p in folder.rglob("*") if p.is_file()}
 
 
-def run_hostile(case: Case, tmp_path: Path, *, timeout: float = 120.0) -> str:
+def _in_process(argv: list[str], cwd: Path, env: dict[str, str]) -> tuple[int, str, str]:
+    out, err = io.StringIO(), io.StringIO()
+    saved_cwd, saved_env = Path.cwd(), dict(os.environ)
+    os.chdir(cwd)
+    os.environ.update(env)
+    try:
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            try:
+                code = main(argv)
+            except SystemExit as exc:  # argparse
+                code = exc.code if isinstance(exc.code, int) else 1
+    finally:
+        os.chdir(saved_cwd)
+        os.environ.clear()
+        os.environ.update(saved_env)
+    return code, out.getvalue(), err.getvalue()
+
+
+def _subprocess(
+    argv: list[str], cwd: Path, env: dict[str, str], timeout: float
+) -> tuple[int, str, str]:
+    result = subprocess.run(
+        [sys.executable, "-m", "exochain", *argv],
+        cwd=cwd,
+        env={**os.environ, "PYTHONPATH": str(REPO), **env},
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        check=False,
+    )
+    return result.returncode, result.stdout, result.stderr
+
+
+def run_hostile(
+    case: Case, tmp_path: Path, *, isolated: bool = False, timeout: float = 120.0
+) -> str:
     """Run ``case`` and check that it failed cleanly; return its error line."""
     scratch, out, cwd = tmp_path / "case", tmp_path / "out", tmp_path / "cwd"
     for folder in (scratch, cwd):
@@ -61,20 +102,14 @@ def run_hostile(case: Case, tmp_path: Path, *, timeout: float = 120.0) -> str:
             path.write_text(content.replace("{dir}", str(scratch)), encoding="utf-8")
     before = {folder: _snapshot(folder) for folder in (scratch, cwd)}
     argv = [a.replace("{dir}", str(scratch)).replace("{out}", str(out)) for a in case.argv]
-    env = {**os.environ, "PYTHONPATH": str(REPO), **case.env}
-    result = subprocess.run(
-        [sys.executable, "-m", "exochain", *argv],
-        cwd=cwd,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-        check=False,
-    )
-    err = result.stderr.strip()
-    context = f"argv={argv}\nstdout={result.stdout[-2000:]}\nstderr={result.stderr[-4000:]}"
-    assert result.returncode != 0, f"exit code 0 on hostile input\n{context}"
-    assert "Traceback" not in result.stderr, f"a traceback reached the user\n{context}"
+    if isolated:
+        code, stdout, stderr = _subprocess(argv, cwd, case.env, timeout)
+    else:
+        code, stdout, stderr = _in_process(argv, cwd, case.env)
+    err = stderr.strip()
+    context = f"argv={argv}\nstdout={stdout[-2000:]}\nstderr={stderr[-4000:]}"
+    assert code != 0, f"exit code 0 on hostile input\n{context}"
+    assert "Traceback" not in stderr, f"a traceback reached the user\n{context}"
     lines = [line for line in err.splitlines() if line.strip()]
     assert len(lines) == 1, f"the error is not one line\n{context}"
     assert lines[0].startswith("exochain") and ": error: " in lines[0], context

@@ -66,3 +66,49 @@ def test_a_reference_batch_marks_a_diverged_member_with_nan() -> None:
     assert np.isfinite(traj.q[[0, 2]]).all() and np.isfinite(traj.tau[[0, 2]]).all()
     with pytest.raises(SimulationDiverged, match=r"coordinate 'hip_a' = .* left its limits"):
         simulate_batch(chain, q0s, v0s, t_end=1.0, dt=0.01, integrator="reference")
+
+
+def test_a_huge_relay_is_stopped_where_it_leaves_the_limits() -> None:
+    # A 1e9 N m relay spins the leg: the limit event stops the run at |phi1| = 2 pi, exactly.
+    chain = load_model("model1")
+    with pytest.raises(SimulationDiverged, match=r"coordinate 'hip_a' = -?6.28319 left its"):
+        simulate(
+            chain,
+            [0, 0.3, 0],
+            [0, 0, 0],
+            forces=[Relay([0, 1e9, 0])],
+            t_end=60.0,
+            dt=0.01,
+            integrator="reference",
+        )
+
+
+def test_the_reference_integrator_has_a_budget() -> None:
+    from exochain import ParameterError
+    from exochain.simulation.integrators import ReferenceIntegrator
+
+    chain = load_model("model1", k1=0.3)
+    stingy = ReferenceIntegrator(max_evaluations=500)
+    with pytest.raises(SimulationDiverged, match=r"500 right-hand sides .* were not enough"):
+        simulate(
+            chain,
+            [0, 0.3, -0.2],
+            [0, 0, 0],
+            forces=[Relay([0, 1, 1])],
+            t_end=20.0,
+            dt=0.01,
+            integrator=stingy,
+        )
+    batch = simulate_batch(
+        chain,
+        [[0, 0.3, -0.2], [0, 0.1, 0.1]],
+        np.zeros((2, 3)),
+        forces=[Relay([0, 1, 1])],
+        t_end=20.0,
+        dt=0.01,
+        integrator=stingy,
+        on_divergence="nan",
+    )
+    assert batch.meta["diverged"] == [True, True]
+    with pytest.raises(ParameterError, match="max_evaluations=0: accepted: an integer >= 1"):
+        ReferenceIntegrator(max_evaluations=0)

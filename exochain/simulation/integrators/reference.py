@@ -13,7 +13,8 @@ from collections.abc import Callable
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from exochain.errors import SimulationDiverged
+from exochain.errors import ParameterError, SimulationDiverged
+from exochain.simulation.guard import Guard
 from exochain.simulation.integrators.base import Integrator, Run
 from exochain.simulation.system import HardRelay, System
 
@@ -107,6 +108,39 @@ def _events(
     return events, keys
 
 
+class _OverBudget(Exception):
+    """The right-hand side was evaluated more often than the run's budget allows."""
+
+
+def _counted(
+    rhs: Callable[[float, np.ndarray], np.ndarray], budget: list[int]
+) -> Callable[[float, np.ndarray], np.ndarray]:
+    def counted(t: float, y: np.ndarray) -> np.ndarray:
+        budget[0] -= 1
+        if budget[0] < 0:
+            raise _OverBudget
+        return rhs(t, y)
+
+    return counted
+
+
+def _leaving(guard: Guard, n: int) -> Callable[..., float] | None:
+    """A terminal event where a coordinate reaches its joint limits (None: no finite limit)."""
+    finite = np.isfinite(guard.lower) | np.isfinite(guard.upper)
+    if not finite.any():
+        return None
+    lower = np.where(np.isfinite(guard.lower), guard.lower, -np.inf)
+    upper = np.where(np.isfinite(guard.upper), guard.upper, np.inf)
+
+    def leaving(t: float, y: np.ndarray) -> float:
+        q = y[:n]
+        return float(np.min(np.minimum(q - lower, upper - q)))
+
+    leaving.terminal = True  # type: ignore[attr-defined]
+    leaving.direction = -1.0  # type: ignore[attr-defined]
+    return leaving
+
+
 def integrate_reference(
     system: System,
     q0: np.ndarray,
@@ -115,13 +149,19 @@ def integrate_reference(
     *,
     rtol: float,
     atol: float,
+    guard: Guard,
+    max_evaluations: int,
     out: np.ndarray,
 ) -> str | None:
     """Integrate one trajectory into ``out`` (n_t, 2 n + 1): q, v and the work at ``times``.
 
+    The run stops where a coordinate reaches its joint limits (the divergence guard of the
+    fixed-step loop, located exactly) or after ``max_evaluations`` right-hand sides.
+
     Returns:
-        None, or why the integration stopped early (scipy failed: the state blew up; the
-        relays chatter); the rows of ``out`` past the last time reached are then NaN.
+        None, or why the integration stopped early (the state left its limits, scipy failed,
+        the budget ran out, the relays chatter); the rows of ``out`` past the last time
+        reached are then NaN.
     """
     n = q0.size
     y = np.concatenate([q0, v0, [0.0]])
@@ -131,44 +171,52 @@ def integrate_reference(
     done = 1
     at_zero: set[tuple[int, int]] = set()
     stuck = 0
+    budget = [max_evaluations]
+    leaving = _leaving(guard, n)
     while done < times.size:
         signs = _segment_signs(system, t, y, at_zero)
-        t_eval = times[done:]
         events, keys = _events(system, signs)
-        solution = solve_ivp(
-            _rhs(system, signs),
-            (t, float(times[-1])),
-            y,
-            method="DOP853",
-            t_eval=t_eval,
-            events=events or None,
-            rtol=rtol,
-            atol=atol,
-        )
+        try:
+            solution = solve_ivp(
+                _counted(_rhs(system, signs), budget),
+                (t, float(times[-1])),
+                y,
+                method="DOP853",
+                t_eval=times[done:],
+                events=[*events, *([leaving] if leaving else [])] or None,
+                rtol=rtol,
+                atol=atol,
+            )
+        except _OverBudget:
+            return (
+                f"reference integrator stopped after t={t:.6g} s: {max_evaluations:,} "
+                "right-hand sides (ReferenceIntegrator(max_evaluations=...)) were not enough; "
+                "the relays switch very often or the motion is very fast"
+            )
         if solution.status == -1:
             return (
                 f"reference integrator failed after t={t:.6g} s: {solution.message}; "
                 "try a tighter tolerance or check the forces"
             )
-        ts = np.asarray(solution.t, dtype=float)
-        count = ts.size
+        count = np.asarray(solution.t).size
         if count:
             out[done : done + count] = np.asarray(solution.y).reshape(2 * n + 1, count).T
         done += count
-        if solution.status == 1:  # a relay switched: restart from the event state
-            hits = [j for j, te in enumerate(solution.t_events) if te.size]
-            t_event = float(solution.t_events[hits[0]][0])
-            stuck = stuck + 1 if t_event == t else 0
-            if stuck > _STUCK:
-                return (
-                    f"reference integrator stuck at t={t:.6g} s: the relays switch without "
-                    "moving (chattering); use a smoothed Relay or a fixed-step integrator"
-                )
-            t = t_event
-            y = solution.y_events[hits[0]][0].copy()
-            at_zero = {keys[j] for j in hits}
-        else:
+        if solution.status != 1:
             break
+        hits = [j for j, te in enumerate(solution.t_events) if te.size]
+        t_event = float(solution.t_events[hits[0]][0])
+        y = solution.y_events[hits[0]][0].copy()
+        if leaving is not None and len(events) in hits:  # the limit event is the last one
+            return guard.message(t_event, y[:n], y[n : 2 * n])
+        stuck = stuck + 1 if t_event == t else 0
+        if stuck > _STUCK:
+            return (
+                f"reference integrator stuck at t={t:.6g} s: the relays switch without "
+                "moving (chattering); use a smoothed Relay or a fixed-step integrator"
+            )
+        t = t_event
+        at_zero = {keys[j] for j in hits}
     return None
 
 
@@ -176,6 +224,10 @@ class ReferenceIntegrator(Integrator):
     """scipy's DOP853 with a terminal event at every relay switch (see the module docstring).
 
     A batch runs member by member, each on its own forces' parameters.
+
+    Args:
+        max_evaluations: Right-hand sides one member may take (default: 1,000 per record
+            plus 100,000), a budget against runs that would not end in reasonable time.
     """
 
     name = "reference"
@@ -184,15 +236,31 @@ class ReferenceIntegrator(Integrator):
     integrates_work = True
     vector_space_only = True
 
+    def __init__(self, *, max_evaluations: int | None = None) -> None:
+        if max_evaluations is not None and not (
+            isinstance(max_evaluations, int | np.integer) and max_evaluations >= 1
+        ):
+            raise ParameterError(f"max_evaluations={max_evaluations!r}: accepted: an integer >= 1")
+        self.max_evaluations = max_evaluations
+
     def run(self, run: Run, q: np.ndarray, v: np.ndarray) -> str:
         """Integrate each member to its records; the forces at the records afterwards."""
         system, options, guard, records = run.system, run.options, run.guard, run.records
         assert records.work is not None
         n, times = q.shape[1], records.t
+        budget = self.max_evaluations or 1000 * times.size + 100_000
         out = np.empty((times.size, 2 * n + 1))
         for b in range(q.shape[0]):
             failure = integrate_reference(
-                system.member(b), q[b], v[b], times, rtol=options.rtol, atol=options.atol, out=out
+                system.member(b),
+                q[b],
+                v[b],
+                times,
+                rtol=options.rtol,
+                atol=options.atol,
+                guard=guard,
+                max_evaluations=int(budget),
+                out=out,
             )
             records.q[b], records.v[b], records.work[b] = out[:, :n], out[:, n : 2 * n], out[:, -1]
             bad = guard.diverged(records.q[b], records.v[b])
@@ -210,3 +278,6 @@ class ReferenceIntegrator(Integrator):
             state = np.nan_to_num(records.q[:, r]), np.nan_to_num(records.v[:, r])
             records.tau[:, r] = system.accelerations(float(times[r]), *state)[1]
         return "events"
+
+    def __repr__(self) -> str:
+        return f"ReferenceIntegrator(max_evaluations={self.max_evaluations})"
