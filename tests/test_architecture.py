@@ -20,6 +20,7 @@ LAYERS = (
     (
         "exochain.errors",
         "exochain._io",
+        "exochain._version",
         "exochain.limits",
         "exochain.elements",
         "exochain.coordinates",
@@ -121,7 +122,8 @@ def test_imports_point_down_the_flow(module: str) -> None:
             assert module == owner or module.startswith(owner + "."), (
                 f"{module} imports private module {target} from outside {owner}"
             )
-        if name is not None and name.startswith("_") and target != module:
+        private = name is not None and name.startswith("_") and not name.endswith("__")
+        if private and target != module:
             raise AssertionError(f"{module} imports the private name {name} of {target}")
         if deferred:
             assert module.startswith("exochain.cli"), (

@@ -2,17 +2,23 @@
 
 Each subcommand is a module of `exochain.cli.commands` (its parser options and its handler);
 `exochain.cli.commands.COMMANDS` lists them once, in the order ``exochain --help`` shows.
+`main` imports them itself, inside its error handling, so that Ctrl-C while the heavy
+libraries load ends with one line and exit code 130, never a traceback.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Callable, Sequence
-from typing import NoReturn
+from typing import TYPE_CHECKING, NoReturn
 
-from exochain.cli.commands import COMMANDS
+from exochain._version import __version__
 from exochain.errors import ExochainError
+
+if TYPE_CHECKING:
+    from exochain.cli.commands import Command
 
 
 class Parser(argparse.ArgumentParser):
@@ -23,15 +29,18 @@ class Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
 
 
-def parser() -> argparse.ArgumentParser:
+def parser(commands: Sequence[Command]) -> argparse.ArgumentParser:
     """Return the parser of the ``exochain`` command and its subcommands."""
     main_parser = Parser(
         prog="exochain",
         description="Dynamics and synchronization of human-plus-exoskeleton kinematic chains.",
     )
-    commands = main_parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for command in COMMANDS:
-        sub = commands.add_parser(command.NAME, help=command.HELP, description=command.DESCRIPTION)
+    main_parser.add_argument("--version", action="version", version=f"exochain {__version__}")
+    subparsers = main_parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for command in commands:
+        sub = subparsers.add_parser(
+            command.NAME, help=command.HELP, description=command.DESCRIPTION
+        )
         command.configure(sub)
         sub.set_defaults(handle=command.handle)
     return main_parser
@@ -39,9 +48,11 @@ def parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit code (0 on success, 1 on a handled error)."""
-    args = parser().parse_args(argv)
-    handle: Callable[[argparse.Namespace], int] = args.handle
     try:
+        from exochain.cli.commands import COMMANDS
+
+        args = parser(COMMANDS).parse_args(argv)
+        handle: Callable[[argparse.Namespace], int] = args.handle
         return handle(args)
     except ExochainError as exc:
         print(f"exochain: error: {exc}", file=sys.stderr)
@@ -49,6 +60,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("exochain: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # The reader went away (``exochain equations model2 | head -1``): stop quietly, and
+        # point stdout at devnull so that the interpreter's last flush does not fail again.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141
 
 
 if __name__ == "__main__":

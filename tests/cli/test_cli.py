@@ -59,5 +59,6 @@ def test_integrator_choices_are_the_simulations(
     assert info.value.code == 2
     err = capsys.readouterr().err
     assert "invalid choice: 'euler'" in err
-    listed = err.split("choose from")[1].replace("'", "").strip(" )\n").split(", ")
+    choices = err.split("choose from")[1].split(")")[0]
+    listed = choices.replace("'", "").strip().split(", ")
     assert listed == list(accepted)

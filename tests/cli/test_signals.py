@@ -1,0 +1,82 @@
+"""The command line under signals and failing streams: a broken pipe, Ctrl-C, a full disk."""
+
+from __future__ import annotations
+
+import errno
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from exochain.cli import main
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def _exochain(*argv: str, **options: object) -> subprocess.Popen[str]:
+    return subprocess.Popen(
+        [sys.executable, "-m", "exochain", *argv],
+        env={**os.environ, "PYTHONPATH": str(REPO)},
+        text=True,
+        **options,  # type: ignore[call-overload]
+    )
+
+
+def test_a_reader_that_goes_away_ends_quietly() -> None:
+    """``exochain equations model2 | head -1``: the reader is gone; no traceback, no hang."""
+    read, write = os.pipe()
+    os.close(read)  # the reader left before the first line: every write fails with EPIPE
+    try:
+        process = _exochain("equations", "model2", stdout=write, stderr=subprocess.PIPE)
+    finally:
+        os.close(write)
+    _, err = process.communicate(timeout=60)
+    assert "Traceback" not in err and "BrokenPipeError" not in err, err
+    assert process.returncode == 141
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_ctrl_c_while_starting_is_one_line(seed: int, tmp_path: Path) -> None:
+    """SIGINT at a random moment of the start (imports) or of the work: no traceback."""
+    delay = random.Random(seed).uniform(0.05, 1.5)
+    process = _exochain(
+        "reproduce",
+        "--only",
+        "fig2",
+        "--no-html",
+        "--out",
+        str(tmp_path / "out"),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    time.sleep(delay)
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=60)
+    assert "Traceback" not in err, f"delay {delay:.2f} s:\n{err}"
+    # Before Python's own handler is in place SIGINT ends the process; after, exochain does.
+    assert process.returncode in (130, -signal.SIGINT, 0), (process.returncode, err)
+    if process.returncode == 130:
+        assert err.strip().splitlines()[-1] == "exochain: interrupted"
+    leftovers = [p.name for p in (tmp_path / "out").glob("*") if ".part" in p.name]
+    assert leftovers == []
+
+
+def test_a_full_disk_is_one_line(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    def full(fd: int) -> None:
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(os, "fsync", full)
+    out = tmp_path / "out"
+    code = main(["run", "--model", "model1", "--t-end", "1", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 1
+    assert err.strip().splitlines() == [err.strip()]
+    assert "No space left on device" in err and "cannot write" in err
+    assert [p.name for p in out.iterdir() if ".part" in p.name] == []
