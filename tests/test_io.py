@@ -5,6 +5,8 @@ from __future__ import annotations
 import json
 import math
 import os
+import subprocess
+import sys
 import threading
 from pathlib import Path
 
@@ -199,3 +201,139 @@ def test_json_has_null_for_nan_and_plain_numbers_for_numpy() -> None:
     assert _io.to_json({"y": 1, "x": 2}) == _io.to_json({"x": 2, "y": 1})  # stable
     with pytest.raises(TypeError):
         _io.to_json({"path": Path("x")})
+
+
+@pytest.mark.parametrize("name", ["run.npz", "fig2.json", "a", "human_36dof-ISB.v2.png", "x" * 128])
+def test_safe_names_are_plain_file_names(name: str) -> None:
+    assert _io.safe_name(name) == name
+
+
+@pytest.mark.parametrize(
+    "name",
+    ["", ".", "..", ".hidden", "../x", "/abs/path", "a/b", "a\\b", "a\x00b", "a\nb", "a b",
+     "é", "x" * 129, None, 3],
+)  # fmt: skip
+def test_unsafe_names_are_one_line_errors(name: object) -> None:
+    with pytest.raises(OutputError) as info:
+        _io.safe_name(name, what="robot name")
+    message = str(info.value)
+    assert message.startswith(f"robot name {name!r}: accepted: 1 to 128 letters, digits")
+    assert "\n" not in message
+
+
+def test_output_path_stays_inside_the_folder(tmp_path: Path) -> None:
+    folder, elsewhere = tmp_path / "out", tmp_path / "elsewhere"
+    folder.mkdir()
+    elsewhere.mkdir()
+    assert _io.output_path(folder, "run.json") == folder / "run.json"
+    (folder / "link.json").symlink_to(elsewhere / "target.json")  # dangling, pointing out
+    (folder / "inner.json").symlink_to(folder / "run.json")  # pointing in: refused too
+    for name in ("link.json", "inner.json"):
+        with pytest.raises(OutputError, match="a symbolic link is in its place"):
+            _io.output_path(folder, name)
+    with pytest.raises(OutputError, match=r"file name '\.\./x\.json'"):
+        _io.output_path(folder, "../x.json")
+    with pytest.raises(OutputError, match="a symbolic link"):
+        _io.write_files(folder, {"ok.json": b"{}", "link.json": b"{}"})
+    assert names(folder) == ["inner.json", "link.json"]  # nothing written, not even ok.json
+    assert names(elsewhere) == []
+
+
+def test_write_files_renames_in_order_after_writing_all(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    renamed: list[tuple[str, list[str]]] = []
+    real = Path.replace
+
+    def spy(self: Path, target: Path) -> Path:
+        renamed.append((Path(target).name, names(tmp_path)))
+        return real(self, target)
+
+    monkeypatch.setattr(Path, "replace", spy)
+    files = {"run.npz": b"npz", "run.png": b"png", "run.json": b"{}"}
+    paths = _io.write_files(tmp_path, files)
+    assert paths == {name: tmp_path / name for name in files}
+    assert [name for name, _ in renamed] == ["run.npz", "run.png", "run.json"]
+    staged = renamed[0][1]  # at the first rename, all three temporaries are there
+    assert sum(_io.is_temporary_of(n, t) for n in staged for t in files) == 3
+    assert names(tmp_path) == sorted(files)
+    assert (tmp_path / "run.json").read_bytes() == b"{}"
+
+
+def test_write_files_failing_before_the_renames_changes_nothing(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    (tmp_path / "run.npz").write_bytes(b"old")
+    real = os.fsync
+    calls = []
+
+    def fail_second(fd: int) -> None:
+        calls.append(fd)
+        if len(calls) == 2:
+            raise OSError(28, "No space left on device")
+        real(fd)
+
+    monkeypatch.setattr(os, "fsync", fail_second)
+    with pytest.raises(OutputError, match=r"run\.png.*No space left on device"):
+        _io.write_files(tmp_path, {"run.npz": b"new", "run.png": b"png", "run.json": b"{}"})
+    assert names(tmp_path) == ["run.npz"]
+    assert (tmp_path / "run.npz").read_bytes() == b"old"
+
+
+def test_make_folder_names_a_file_in_the_way(tmp_path: Path) -> None:
+    (tmp_path / "file.txt").write_text("x")
+    with pytest.raises(OutputError) as info:
+        _io.make_folder(tmp_path / "file.txt")
+    assert str(info.value) == (
+        f"output folder {str(tmp_path / 'file.txt')!r} is a file; accepted: a folder (existing "
+        "or new)"
+    )
+
+
+_HOLDER = """
+import sys, time
+from pathlib import Path
+from exochain import _io
+with _io.atomic_path(Path(sys.argv[1])) as tmp:
+    tmp.write_bytes(b"half a fi")
+    print(tmp, flush=True)
+    time.sleep(60)
+"""
+
+
+def _holder(target: Path) -> tuple[subprocess.Popen[str], Path]:
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[1])}
+    process = subprocess.Popen(
+        [sys.executable, "-c", _HOLDER, str(target)], stdout=subprocess.PIPE, text=True, env=env
+    )
+    assert process.stdout is not None
+    return process, Path(process.stdout.readline().strip())
+
+
+@pytest.mark.skipif(sys.platform == "win32", reason="flock")
+def test_a_killed_writers_temporary_is_removed_by_the_next_write(tmp_path: Path) -> None:
+    target = tmp_path / "run.json"
+    process, tmp = _holder(target)
+    try:
+        assert tmp.exists() and _io.is_temporary_of(tmp.name, target.name)
+        assert _io.remove_stale(target) == []  # a live writer's temporary is kept
+        _io.write_bytes(target, b"mine")  # and a concurrent write leaves it alone
+        assert tmp.exists()
+    finally:
+        process.kill()
+        process.wait()
+    assert tmp.exists()  # SIGKILL: the dead writer's temporary stays behind ...
+    _io.write_bytes(target, b"again")  # ... until the next write of the target
+    assert names(tmp_path) == ["run.json"]
+    assert target.read_bytes() == b"again"
+
+
+def test_remove_stale_leaves_links_and_folders(tmp_path: Path) -> None:
+    outside = tmp_path / "outside.txt"
+    outside.write_text("keep")
+    link = tmp_path / _io.temporary_name("run.npz")
+    link.symlink_to(outside)
+    folder = tmp_path / _io.temporary_name("run.npz")
+    folder.mkdir()
+    assert _io.remove_stale(tmp_path / "run.npz") == []
+    assert link.is_symlink() and folder.is_dir() and outside.read_text() == "keep"
