@@ -1,10 +1,14 @@
-"""`Trajectory`: the recorded result of a simulation, single or batched, with `.npz`/`.csv` I/O."""
+"""`Trajectory`: the recorded result of a simulation, single or batched, with `.npz`/`.csv` I/O.
+
+`Trajectory.save` writes the trajectory file (`exochain.simulation.trajectory_file`), with the
+chain's URDF text when given the chain; `Trajectory.load` reads the arrays back and
+`read_trajectory` the chain too, rebuilt from that text alone.
+"""
 
 from __future__ import annotations
 
 import csv
 import io
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -12,9 +16,10 @@ from typing import Any
 import numpy as np
 
 from exochain._io import atomic_path, to_json, write_text
+from exochain.chain import Chain
 from exochain.errors import ParameterError
-
-_ARRAYS = ("t", "q", "v", "tau", "q_paper", "v_paper", "kinetic", "potential", "work")
+from exochain.simulation import trajectory_file
+from exochain.simulation.trajectory_file import ARRAYS as _ARRAYS
 
 
 def _readonly(array: np.ndarray | None) -> np.ndarray | None:
@@ -97,41 +102,66 @@ class Trajectory:
             meta={**self.meta, "batch_index": index},
         )
 
-    def save(self, path: str | Path) -> Path:
+    def save(self, path: str | Path, *, chain: Chain | None = None) -> Path:
         """Write the trajectory to ``path`` (``.npz``), atomically.
 
+        Args:
+            path: The file, ending in ``.npz``.
+            chain: The chain it was recorded on: its URDF text and parameters are saved too,
+                so that `read_trajectory` (and ``exochain play``) can rebuild it.
+
         Raises:
-            ParameterError: ``path`` does not end in ``.npz``.
+            ParameterError: ``path`` does not end in ``.npz``, or ``chain`` does not fit.
             OutputError: ``path`` cannot be written.
         """
         path = Path(path)
         if path.suffix != ".npz":
             raise ParameterError(f"trajectory file {str(path)!r}: accepted: a .npz path")
-        arrays = {n: getattr(self, n) for n in _ARRAYS if getattr(self, n) is not None}
-        header = {
-            "joint_names": self.joint_names,
-            "paper_names": self.paper_names,
-            "meta": self.meta,
-        }
+        arrays = self._file_arrays(chain)
         with atomic_path(path) as tmp:
-            np.savez_compressed(tmp, **arrays, header=np.array(to_json(header)))
+            np.savez_compressed(tmp, **arrays)
         return path
+
+    def npz_bytes(self, *, chain: Chain | None = None) -> bytes:
+        """Return the contents of the file `save` writes, as bytes.
+
+        Raises:
+            ParameterError: ``chain`` does not fit the trajectory.
+        """
+        buffer = io.BytesIO()
+        np.savez_compressed(buffer, **self._file_arrays(chain))
+        return buffer.getvalue()
+
+    def _file_arrays(self, chain: Chain | None) -> dict[str, Any]:
+        if chain is not None and (self.q.shape[-1], self.v.shape[-1]) != (chain.nq, chain.nv):
+            raise ParameterError(
+                f"chain {chain.name!r} (nq={chain.nq}, nv={chain.nv}) does not fit the "
+                f"trajectory (q {self.q.shape}, v {self.v.shape})"
+            )
+        arrays = {n: getattr(self, n) for n in _ARRAYS if getattr(self, n) is not None}
+        head = trajectory_file.header(self.joint_names, self.paper_names, self.meta, chain)
+        arrays["header"] = np.array(to_json(head))
+        if chain is not None:
+            arrays["urdf"] = np.array(chain.urdf)
+        return arrays
 
     @classmethod
     def load(cls, path: str | Path) -> Trajectory:
-        """Read a trajectory written by `save`."""
-        path = Path(path)
-        try:
-            with np.load(path, allow_pickle=False) as npz:
-                arrays = {n: npz[n] for n in _ARRAYS if n in npz.files}
-                header = json.loads(str(npz["header"]))
-        except (OSError, KeyError, ValueError) as exc:
-            raise ParameterError(f"cannot read trajectory {str(path)!r}: {exc}") from None
+        """Read a trajectory written by `save` (its chain, if any, is not rebuilt).
+
+        Raises:
+            ParameterError: ``path`` is not a trajectory file, or a damaged one (the message
+                names the file and the problem).
+        """
+        return cls._from_fields(trajectory_file.decode(path))
+
+    @classmethod
+    def _from_fields(cls, fields: trajectory_file.Fields) -> Trajectory:
         return cls(
-            **arrays,
-            joint_names=tuple(header["joint_names"]),
-            paper_names=tuple(header["paper_names"]),
-            meta=header["meta"],
+            **fields.arrays,
+            joint_names=fields.joint_names,
+            paper_names=fields.paper_names,
+            meta=fields.meta,
         )
 
     def to_csv(self, path: str | Path, *, coords: str = "paper") -> Path:
@@ -161,3 +191,22 @@ class Trajectory:
     def __repr__(self) -> str:
         shape = "x".join(str(s) for s in self.q.shape)
         return f"Trajectory({shape}, t=[{self.t[0]:g}, {self.t[-1]:g}] s)"
+
+
+def read_trajectory(path: str | Path) -> tuple[Chain, Trajectory]:
+    """Read a trajectory file saved with its chain; rebuild the chain from the URDF it carries.
+
+    Nothing the file names is loaded or run: the chain is built from the URDF text inside
+    (no xacro), with the parameters and gravity saved beside it.
+
+    Returns:
+        ``(chain, trajectory)``.
+
+    Raises:
+        ParameterError: ``path`` is not a trajectory file, a damaged one, one without its chain
+            ("carries no model"), or one whose chain does not fit its arrays.
+        ModelError: The URDF it carries cannot be built.
+    """
+    fields = trajectory_file.decode(path)
+    chain = trajectory_file.model(path, fields)
+    return chain, Trajectory._from_fields(fields)

@@ -108,5 +108,5 @@ def test_bad_output_paths_leave_nothing(
 def test_loading_a_non_trajectory_file_is_an_error(tmp_path: Path) -> None:
     bogus = tmp_path / "bogus.npz"
     bogus.write_bytes(b"not a zip")
-    with pytest.raises(ParameterError, match="cannot read trajectory"):
+    with pytest.raises(ParameterError, match=r"bogus\.npz': not a readable \.npz archive"):
         Trajectory.load(bogus)
