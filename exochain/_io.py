@@ -69,19 +69,19 @@ def is_temporary_of(candidate: str, name: str) -> bool:
     return re.fullmatch(pattern, candidate) is not None
 
 
-def safe_name(name: object, *, what: str = "file name") -> str:
+def safe_name(name: object, *, what: str = "file name", hint: str = "") -> str:
     """Return ``name`` if it is a plain file name exochain may write; else raise.
 
     Accepted: 1 to `MAX_NAME` ASCII letters, digits, ``-``, ``_`` and ``.``, not starting with
     ``.`` (so no path separator, no ``.`` or ``..``, no hidden file, no NUL or newline).
 
     Raises:
-        OutputError: Any other name; the message says ``what`` it is.
+        OutputError: Any other name; the message says ``what`` it is, then ``hint``.
     """
     if not (isinstance(name, str) and len(name) <= MAX_NAME and _NAME.fullmatch(name)):
         raise OutputError(
-            f"{what} {name!r}: accepted: 1 to {MAX_NAME} letters, digits, '-', '_' and '.' "
-            "(not first)"
+            f"{what} {name!r}: accepted as a file name: 1 to {MAX_NAME} letters, digits, '-', "
+            f"'_' and '.' (not first){hint}"
         )
     return name
 

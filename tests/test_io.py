@@ -217,7 +217,7 @@ def test_unsafe_names_are_one_line_errors(name: object) -> None:
     with pytest.raises(OutputError) as info:
         _io.safe_name(name, what="robot name")
     message = str(info.value)
-    assert message.startswith(f"robot name {name!r}: accepted: 1 to 128 letters, digits")
+    assert message.startswith(f"robot name {name!r}: accepted as a file name: 1 to 128 letters")
     assert "\n" not in message
 
 
