@@ -8,6 +8,11 @@ recording window collects the same commands and the page is built as the server 
 plays offline with meshcat's play/pause/time controls; ``page.html#t=0.5`` opens it paused at
 0.5 s of playback. `exochain.output.server.serve` plays it on meshcat's own server on
 localhost instead.
+
+meshcat names every geometry, material and object with a ``uuid1`` (the host's MAC address and
+the time); `Playback.lowered` replaces each by a ``uuid5`` of the scene path it first appears
+under, so a page holds nothing of the machine or the moment, and the same run gives the same
+bytes.
 """
 
 from __future__ import annotations
@@ -15,10 +20,13 @@ from __future__ import annotations
 import base64
 import json
 import math
+import re
+import uuid
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from types import SimpleNamespace
+from typing import Any
 
 import coal
 import meshcat
@@ -37,6 +45,8 @@ from exochain.simulation.trajectory import Trajectory
 _MAX_KEYFRAMES = 2_000_000  # frames x nodes, about 250 MB of HTML
 _FOV = 40.0  # the camera's vertical field of view, degrees
 _VIEWER = Path(meshcat.__file__).parent / "viewer" / "dist"  # meshcat's VIEWER_ROOT
+_UUID1 = re.compile(r"[0-9a-f]{8}-[0-9a-f]{4}-1[0-9a-f]{3}-[0-9a-f]{4}-[0-9a-f]{12}")
+_IDS = uuid.UUID("6d1f6a3e-2b1c-5c8e-9a57-3c0b8e4f2a10")  # the namespace of the stable ids
 
 
 @dataclass(frozen=True, eq=False)
@@ -69,6 +79,19 @@ class Playback:
     def all_commands(self, *, loop: bool = True) -> list:
         """Return the scene commands and the ``set_animation`` command that plays it."""
         return [*self.commands, SetAnimation(self.animation, True, math.inf if loop else 1)]
+
+    def lowered(self, *, loop: bool = True) -> list[dict]:
+        """Return `all_commands` as meshcat sends them (``lower()``), with stable ids.
+
+        Every ``uuid1`` meshcat made is replaced, wherever it occurs, by the ``uuid5`` of the
+        scene path of the command it first occurs in and the number of ids before it.
+        """
+        ids: dict[str, str] = {}
+        commands = []
+        for command in self.all_commands(loop=loop):
+            data = command.lower()
+            commands.append(_stable_ids(data, ids, str(data.get("path", ""))))
+        return commands
 
 
 def build_animation(
@@ -160,19 +183,47 @@ def to_html(
         PlaybackError: Bad input (see `build_animation`), an unreadable or non-PNG overlay.
         OutputError: ``path`` cannot be written; no partial file is left behind.
     """
-    path = Path(path)
+    html = page(chain, traj, fps=fps, speed=speed, overlay=overlay, loop=loop)
+    return write_text(path, html)
+
+
+def page(
+    chain: Chain,
+    traj: Trajectory,
+    *,
+    fps: float = 30.0,
+    speed: float = 1.0,
+    overlay: bytes | str | Path | None = None,
+    loop: bool = True,
+) -> str:
+    """Return the self-contained HTML page `to_html` writes (the same run: the same text).
+
+    Raises:
+        PlaybackError: Bad input (see `build_animation`), an unreadable or non-PNG overlay.
+    """
     image = "" if overlay is None else _overlay(overlay)
     playback = build_animation(chain, traj, fps=fps, speed=speed)
-    commands = playback.all_commands(loop=loop)
-    blobs = [base64.b64encode(umsgpack.packb(c.lower())).decode() for c in commands]
-    html = _TEMPLATE.format(
+    blobs = [base64.b64encode(umsgpack.packb(c)).decode() for c in playback.lowered(loop=loop)]
+    return _TEMPLATE.format(
         title=chain.name.replace("&", "&amp;").replace("<", "&lt;"),
         main_js=(_VIEWER / "main.min.js").read_text(encoding="utf-8"),
         commands=json.dumps(blobs),
         frames=playback.n_frames,
         overlay=image,
     )
-    return write_text(path, html)
+
+
+def _stable_ids(data: Any, ids: dict[str, str], path: str) -> Any:
+    """Return ``data`` with each ``uuid1`` string replaced by its stable id (see `ids`)."""
+    if isinstance(data, str) and _UUID1.fullmatch(data):
+        if data not in ids:
+            ids[data] = str(uuid.uuid5(_IDS, f"{path}#{len(ids)}"))
+        return ids[data]
+    if isinstance(data, dict):
+        return {key: _stable_ids(value, ids, path) for key, value in data.items()}
+    if isinstance(data, list | tuple):
+        return [_stable_ids(item, ids, path) for item in data]
+    return data
 
 
 class _Unscaled:

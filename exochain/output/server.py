@@ -2,13 +2,22 @@
 
 `serve` records the chain's scene and animation (`exochain.output.playback.build_animation`),
 starts meshcat's server in a subprocess bound to 127.0.0.1 (`PlaybackServer`), sends it the
-commands and prints the page's URL; it serves until Ctrl-C, or returns the running server.
+commands (with the page's stable ids, `exochain.output.playback.Playback.lowered`) and prints
+the page's URL; it serves until Ctrl-C, or returns the running server.
+
+The server dies with the process that started it, however that ends (Ctrl-C, SIGTERM,
+SIGKILL): on Linux the server asks the kernel for SIGTERM when its parent dies
+(``prctl(PR_SET_PDEATHSIG)``, first thing in the server's own process rather than in a
+``preexec_fn``, which is unsafe in a process with threads), then checks that its parent is
+still the one that started it; on every system it exits within half a second of seeing a
+different parent process (the parent died and the server was adopted).
 """
 
 from __future__ import annotations
 
 import contextlib
 import io
+import os
 import subprocess
 import sys
 import time
@@ -35,7 +44,7 @@ class PlaybackServer:
 
     def __init__(self, port: int | None) -> None:
         self.process = subprocess.Popen(
-            [sys.executable, "-u", "-c", _SERVER, str(port or 0)],
+            [sys.executable, "-u", "-c", _SERVER, str(port or 0), str(os.getpid())],
             stdout=subprocess.PIPE,
             stderr=subprocess.STDOUT,
             text=True,
@@ -103,8 +112,8 @@ def serve(
     playback = build_animation(chain, traj, fps=fps, speed=speed)
     server = PlaybackServer(port)
     try:
-        for command in playback.all_commands(loop=loop):
-            server.visualizer.window.send(command)
+        for command in playback.lowered(loop=loop):
+            server.visualizer.window.send(_Lowered(command))
         print(f"meshcat playback of {chain.name}: {server.url}", flush=True)
         if open_browser:
             webbrowser.open(server.url, new=2)
@@ -122,10 +131,27 @@ def serve(
     return server
 
 
+class _Lowered:
+    """A command already lowered (`Playback.lowered`), as meshcat's ``window.send`` takes it."""
+
+    def __init__(self, data: dict) -> None:
+        self.data = data
+
+    def lower(self) -> dict:
+        return self.data
+
+
 # meshcat's own server with the web port chosen, on localhost only (meshcat listens on every
-# interface), and the zmq port left to the OS.
+# interface), and the zmq port left to the OS; it dies with its parent (argv[2], see above).
 _SERVER = """
-import os, sys, tornado.web, zmq
+import os, sys
+parent = int(sys.argv[2])
+if sys.platform.startswith("linux"):
+    import ctypes, signal
+    ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGTERM))  # 1: PR_SET_PDEATHSIG
+if os.getppid() != parent:
+    sys.exit("error=the process that started the server has exited")
+import tornado.ioloop, tornado.web, zmq
 from meshcat.servers.zmqserver import ZMQWebSocketBridge
 listen = tornado.web.Application.listen
 tornado.web.Application.listen = lambda app, port, **kw: listen(app, port, "127.0.0.1", **kw)
@@ -137,6 +163,10 @@ print("zmq_url=" + bridge.zmq_socket.getsockopt_string(zmq.LAST_ENDPOINT))
 print("web_url=" + bridge.web_url, flush=True)
 os.dup2(os.open(os.devnull, os.O_WRONLY), 1)
 os.dup2(1, 2)
+def watch():
+    if os.getppid() != parent:
+        os._exit(0)
+tornado.ioloop.PeriodicCallback(watch, 500).start()
 try:
     bridge.run()
 except KeyboardInterrupt:

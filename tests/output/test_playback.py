@@ -12,6 +12,7 @@ import struct
 import time
 import urllib.error
 import urllib.request
+import uuid
 import zlib
 from pathlib import Path
 
@@ -401,3 +402,25 @@ def test_serve_rejects_bad_ports(port: object) -> None:
     chain = load("model1")
     with pytest.raises(PlaybackError, match="accepted: None or an integer in"):
         serve(chain, swing(chain), port=port, block=False)  # type: ignore[arg-type]
+
+
+UUID1 = re.compile(r"[0-9a-f]{8}-[0-9a-f]{4}-1[0-9a-f]{3}-[0-9a-f]{4}-[0-9a-f]{12}")
+
+
+def test_pages_hold_stable_ids_and_nothing_of_the_machine(tmp_path: Path) -> None:
+    chain = load("model2")
+    traj = swing(chain)
+    first, second = tmp_path / "a.html", tmp_path / "b.html"
+    to_html(chain, traj, first, fps=10)
+    to_html(chain, traj, second, fps=10)  # a new scene: meshcat made new uuid1s
+    assert first.read_bytes() == second.read_bytes()
+    _, commands = commands_of(first.read_text())
+    text = json.dumps([str(c) for c in commands])
+    assert not UUID1.search(text)  # no MAC address, no time stamp
+    ids = re.findall(r"'uuid': '([0-9a-f-]{36})'", text)
+    assert ids and all(uuid.UUID(i).version == 5 for i in ids)
+    for command in commands:  # a mesh names its geometry and material by the stable ids
+        if command["type"] == "set_object":
+            obj = command["object"]
+            assert obj["object"]["geometry"] == obj["geometries"][0]["uuid"]
+            assert obj["object"]["material"] == obj["materials"][0]["uuid"]
