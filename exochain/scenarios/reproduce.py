@@ -6,34 +6,34 @@ For every scenario NAME, `reproduce` writes into the output folder
 - ``NAME.json``: the model, its parameters by the paper's symbols, the coordinates, the force
   vectors ``relay``, ``damping``, ``stiffness`` (one value per paper coordinate: exactly what
   ran), ``q0``, ``v0``, the run options and the synchronization results and claim checks;
-- ``NAME.npz``: ``t``, ``q``, ``v`` in paper coordinates, ``coords`` and ``meta`` (JSON: the
-  model and its `load_model` parameters), enough for `read_npz` to rebuild the chain;
+- ``NAME.npz``: the trajectory file (`exochain.simulation.trajectory_file`: joint and paper
+  coordinates, forces, energies, ``meta`` with the scenario) with the chain's URDF text and
+  parameters, from which `exochain.simulation.trajectory.read_trajectory` (``exochain play``)
+  rebuilds the chain;
 - ``NAME.html``: a self-contained meshcat playback with the phase difference as overlay;
 
-and ``summary.json``, the table's rows. Every file is written atomically (`exochain._io`: a
-temporary file renamed into place), so a failure leaves no half-written file.
+and ``summary.json``, the table's rows. A scenario's files are computed first, then written
+together (`exochain._io.write_files`: each to a temporary, renamed in the order npz, png, html,
+json), ``summary.json`` after every scenario's: a failure leaves the files of the scenarios
+before it, complete, and nothing of its own; a kill leaves no half-written file, and the next
+run removes the temporaries it left.
 """
 
 from __future__ import annotations
 
-import io
-import json
+import dataclasses
 import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from exochain._io import json_bytes, jsonable, make_folder, remove_stale, to_json, write_bytes
-from exochain.errors import ExochainError, PlaybackError, ScenarioError
-from exochain.models.loading import load_model
+from exochain._io import json_bytes, jsonable, make_folder, write_files
+from exochain.errors import ExochainError, ScenarioError
 from exochain.output import playback
 from exochain.output.figures import phase_png, scenario_png
 from exochain.scenarios.scenario import available_scenarios, load_scenario
 from exochain.scenarios.scenario_run import ScenarioRun, run_scenario
-from exochain.simulation.trajectory import Trajectory
 
 DEFAULT_OUT = "exochain-output"
 SUMMARY_KEYS = (
@@ -180,69 +180,11 @@ def record(run: ScenarioRun) -> dict[str, Any]:
 
 
 def npz_bytes(run: ScenarioRun) -> bytes:
-    """The contents of ``NAME.npz``: paper-coordinate ``t, q, v``, ``coords`` and ``meta``."""
-    scenario, traj = run.scenario, run.trajectory
-    meta = {
-        "name": scenario.name,
-        "figure": scenario.label,
-        "model": scenario.model,
-        "load_params": dict(scenario.params),
-        "coords": list(scenario.coords),
-        "dt": scenario.dt,
-        "record_every": scenario.record_every,
-        "integrator": scenario.integrator,
-    }
-    buffer = io.BytesIO()
-    np.savez_compressed(
-        buffer,
-        t=np.asarray(traj.t),
-        q=np.asarray(traj.q_paper),
-        v=np.asarray(traj.v_paper),
-        coords=np.array(scenario.coords),
-        meta=np.array(to_json(meta)),
-    )
-    return buffer.getvalue()
-
-
-def read_npz(path: str | Path) -> tuple[Any, Trajectory]:
-    """Rebuild the chain and trajectory of a ``NAME.npz`` written by `reproduce`.
-
-    Returns:
-        ``(chain, trajectory)``, the trajectory in joint and paper coordinates.
-
-    Raises:
-        PlaybackError: The file is missing, not an exochain reproduction, or inconsistent.
-    """
-    path = Path(path)
-    try:
-        with np.load(path, allow_pickle=False) as npz:
-            missing = [k for k in ("t", "q", "v", "coords", "meta") if k not in npz.files]
-            if missing:
-                raise PlaybackError(f"{path.name}: not an exochain reproduction: no {missing[0]!r}")
-            t, q, v = (np.asarray(npz[k], dtype=float) for k in ("t", "q", "v"))
-            coords = tuple(str(c) for c in npz["coords"])
-            meta = json.loads(str(npz["meta"]))
-    except (OSError, ValueError, KeyError) as exc:
-        raise PlaybackError(f"cannot read {str(path)!r}: {exc}") from None
-    chain = load_model(meta["model"], **meta["load_params"])
-    if chain.paper.names != coords or q.shape != v.shape or q.shape != (t.size, len(coords)):
-        raise PlaybackError(
-            f"{path.name}: q {q.shape}, v {v.shape}, t {t.shape} and coords {coords} do not fit "
-            f"{chain.name} ({', '.join(chain.paper.names)})"
-        )
-    joint_q, joint_v = chain.from_paper(q), chain.from_paper(v)
-    traj = Trajectory(
-        t=t,
-        q=joint_q,
-        v=joint_v,
-        tau=np.zeros_like(joint_v),
-        q_paper=q,
-        v_paper=v,
-        joint_names=chain.joint_names,
-        paper_names=chain.paper.names,
-        meta=meta,
-    )
-    return chain, traj
+    """The contents of ``NAME.npz``: the trajectory file with the chain, the scenario in meta."""
+    scenario = run.scenario
+    meta = {**run.trajectory.meta, "scenario": scenario.name, "figure": scenario.label}
+    trajectory = dataclasses.replace(run.trajectory, meta=meta)
+    return trajectory.npz_bytes(chain=run.chain)
 
 
 def select(only: Sequence[str] | None) -> tuple[str, ...]:
@@ -257,20 +199,15 @@ def select(only: Sequence[str] | None) -> tuple[str, ...]:
 
 
 def _reproduce_one(name: str, folder: Path, *, html: bool, fps: float) -> Row:
-    """Run one scenario; write its figure, JSON, NPZ (and HTML) only once all are computed."""
+    """Run one scenario; write its NPZ, figure (and HTML) and JSON once all are computed."""
     run = run_scenario(load_scenario(name))
-    files = {
-        f"{name}.png": scenario_png(run),
-        f"{name}.json": json_bytes(record(run)),
-        f"{name}.npz": npz_bytes(run),
-    }
-    for filename in (*files, f"{name}.html"):
-        remove_stale(folder / filename)
+    png = scenario_png(run)
+    files = {f"{name}.npz": npz_bytes(run), f"{name}.png": png}
     if html:
-        page = folder / f"{name}.html"
-        playback.to_html(run.chain, run.trajectory, page, fps=fps, overlay=phase_png(run))
-    for filename, data in files.items():
-        write_bytes(folder / filename, data)
+        text = playback.page(run.chain, run.trajectory, fps=fps, overlay=phase_png(run))
+        files[f"{name}.html"] = text.encode("utf-8")
+    files[f"{name}.json"] = json_bytes(record(run))
+    write_files(folder, files)
     return Row.from_run(run)
 
 
@@ -313,6 +250,5 @@ def reproduce(
                 if str(exc).startswith(name):
                     raise
                 raise type(exc)(f"{name}: {exc}") from None  # the same kind, e.g. OutputError
-    remove_stale(folder / "summary.json")
-    write_bytes(folder / "summary.json", json_bytes([row.to_dict() for row in rows]))
+    write_files(folder, {"summary.json": json_bytes([row.to_dict() for row in rows])})
     return rows

@@ -3,9 +3,16 @@
 `run` is what ``exochain run`` does: simulate from a given (or default) state, classify the
 synchronization of a pair of coordinates with `exochain.analysis.sync.analyze`, add the comfort
 measures (`comfort`) for a human-plus-exoskeleton chain, and write the summary (JSON),
-the trajectory (`Trajectory.save`), a figure of the pair's angles and rates over time (the
-paper's layout: the first link dotted) and, on request, the HTML playback. `run_limb` mounts a
-third-party limb first (`exochain.models.limbs.mount`).
+the trajectory with its chain (`Trajectory.save`; ``exochain play NAME.npz`` plays it), a
+figure of the pair's angles and rates over time (the paper's layout: the first link dotted)
+and, on request, the HTML playback. `run_limb` mounts a third-party limb first
+(`exochain.models.limbs.mount`).
+
+The files are named ``STEM.npz``, ``STEM.png``, ``STEM.html``, ``STEM.json``, the stem being
+``name`` or the chain's (URDF) name; it must be a plain file name (`exochain._io.safe_name`),
+checked before the simulation. All are computed first and written together
+(`exochain._io.write_files`): each to a temporary, then renamed in that order, the summary
+``STEM.json`` last, so a failure (a playback that cannot be drawn, a full disk) writes none.
 
 Defaults: the pair is the first two legs on the base (revolute joints on the first body that
 carries two, exoskeleton legs left out if the human has two); the legs start straight, the
@@ -23,14 +30,15 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from exochain._io import atomic_path, json_bytes, make_folder, remove_stale, write_bytes
+from exochain._io import json_bytes, make_folder, output_path, safe_name, write_files
 from exochain.analysis.comfort import Comfort, comfort
 from exochain.analysis.sync import SyncResult, analyze
 from exochain.chain import Chain
 from exochain.errors import ExochainError, ParameterError
 from exochain.forces import Force
 from exochain.models.limbs import mount
-from exochain.output.playback import to_html
+from exochain.output.figures import png_bytes
+from exochain.output.playback import page
 from exochain.simulation.api import simulate
 from exochain.simulation.trajectory import Trajectory
 
@@ -171,6 +179,7 @@ def run(
         SimulationDiverged: The simulation diverged.
         OutputError: The folder or a file cannot be written.
     """
+    stem = _stem(chain, name)
     names = chain.coordinate_names(coords)  # raises CoordinatesError for a non-planar chain
     pair = _pair(chain, pair, coords)
     if coords == "paper":
@@ -179,6 +188,9 @@ def run(
         q_default, v_default = np.zeros(chain.nv), np.zeros(chain.nv)
     q_start = _state("q0", q0, q_default, names)
     v_start = _state("v0", v0, v_default, names)
+    folder = make_folder(out)
+    kinds = ("npz", "png", "html", "json") if html else ("npz", "png", "json")
+    paths = {kind: output_path(folder, f"{stem}.{kind}") for kind in kinds}
     traj = simulate(
         chain,
         q_start,
@@ -193,18 +205,21 @@ def run(
     exo = None
     if coords == "paper" and chain.exoskeleton.pairs:
         exo = comfort(chain, traj, actuators=actuators, method=method)
-    folder = make_folder(out)
-    stem = name or chain.name
-    for kind in ("npz", "png", "html", "json"):
-        remove_stale(folder / f"{stem}.{kind}")
-    files = {"npz": traj.save(folder / f"{stem}.npz")}
-    files["png"] = _figure(traj, names, pair, folder / f"{stem}.png", title=stem)
+    data = {"npz": traj.npz_bytes(chain=chain), "png": _figure(traj, names, pair, title=stem)}
     if html:
-        files["html"] = to_html(chain, traj, folder / f"{stem}.html", overlay=files["png"])
-    files["json"] = folder / f"{stem}.json"
-    result = RunResult(stem, chain, traj, pair, sync_result, sync_error, exo, files)
-    write_bytes(files["json"], json_bytes(result.to_dict()))
+        data["html"] = page(chain, traj, overlay=data["png"]).encode("utf-8")
+    result = RunResult(stem, chain, traj, pair, sync_result, sync_error, exo, paths)
+    data["json"] = json_bytes(result.to_dict())
+    write_files(folder, {paths[kind].name: data[kind] for kind in kinds})
     return result
+
+
+def _stem(chain: Chain, name: str | None) -> str:
+    """The files' stem: ``name``, or the chain's name if it is a plain file name."""
+    if name is not None:
+        return safe_name(name, what="name")
+    hint = "; name the files with --name (name=)"
+    return safe_name(chain.name, what=f"{chain.source}: the robot name", hint=hint)
 
 
 def run_limb(
@@ -298,25 +313,18 @@ def _state(
 
 
 def _figure(
-    traj: Trajectory,
-    names: Sequence[str],
-    pair: tuple[str, str] | None,
-    path: Path,
-    *,
-    title: str,
-) -> Path:
-    """Angles (a) and rates (b) over time: the pair (first dotted), or every coordinate.
+    traj: Trajectory, names: Sequence[str], pair: tuple[str, str] | None, *, title: str
+) -> bytes:
+    """Angles (a) and rates (b) over time: the pair (first dotted), or every coordinate; PNG.
 
     Drawn on a matplotlib ``Figure`` with the Agg canvas, as `output.figures` does (no pyplot
     state); the scenario figures there need a scenario run (`RunLike`), which a free run is not.
     """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     q, v = _series(traj)
     shown = list(pair) if pair is not None else list(names)
     figure = Figure(figsize=(7.0, 5.0), layout="constrained")
-    FigureCanvasAgg(figure)
     axes = figure.subplots(2, 1, sharex=True)
     for k, label in enumerate(shown):
         i = list(names).index(label)
@@ -330,6 +338,4 @@ def _figure(
     axes[0].legend(loc="upper right", fontsize="small")
     for axis in axes:
         axis.grid(alpha=0.3)
-    with atomic_path(path) as tmp:
-        figure.savefig(tmp, dpi=110)
-    return path
+    return png_bytes(figure, dpi=110)

@@ -2,7 +2,8 @@
 
 `save` writes ``STEM.png`` (`heatmap_png`: one colour per mode of `exochain.scenarios.sweep.MODES`,
 a star at the scenario's own point), ``STEM.npz`` (the axes, the modes and measures per grid
-point, ``meta`` as JSON) and ``STEM.csv`` (one row per grid point), each atomically.
+point, ``meta`` as JSON) and ``STEM.csv`` (one row per grid point), together
+(`exochain._io.write_files`: all computed, each written to a temporary, then renamed).
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from exochain._io import make_folder, remove_stale, to_json, write_bytes
+from exochain._io import make_folder, to_json, write_files
 from exochain.output.figures import png_bytes
 from exochain.scenarios.scenario import FORCE_KINDS
 from exochain.scenarios.sweep import MODES, Axis, SweepResult
@@ -98,7 +99,8 @@ def save(result: SweepResult, out: str | Path) -> dict[str, Path]:
     """Write ``STEM.png`` (heatmap), ``STEM.npz`` and ``STEM.csv`` (the grid) into ``out``.
 
     Raises:
-        OutputError: The folder or a file cannot be written.
+        OutputError: The folder or a file cannot be written, or the stem is not a plain file
+            name (`exochain._io.safe_name`).
     """
     folder = make_folder(out)
     y_values = np.array(result.y.values if result.y else [math.nan])
@@ -149,13 +151,6 @@ def save(result: SweepResult, out: str | Path) -> dict[str, Path]:
                     *("" if math.isnan(c[iy, ix]) else f"{c[iy, ix]:.6g}" for c in cells),
                 ]
             )
-    paths = {
-        "png": folder / f"{result.stem}.png",
-        "npz": folder / f"{result.stem}.npz",
-        "csv": folder / f"{result.stem}.csv",
-    }
     data = {"png": heatmap_png(result), "npz": buffer.getvalue(), "csv": text.getvalue().encode()}
-    for kind, path in paths.items():
-        remove_stale(path)
-        write_bytes(path, data[kind])
-    return paths
+    written = write_files(folder, {f"{result.stem}.{kind}": value for kind, value in data.items()})
+    return {kind: written[f"{result.stem}.{kind}"] for kind in data}

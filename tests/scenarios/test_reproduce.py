@@ -16,9 +16,10 @@ import exochain.output.server
 import exochain.scenarios.scenario
 from exochain.cli import main
 from exochain.errors import PlaybackError
-from exochain.scenarios.reproduce import SUMMARY_KEYS, read_npz
+from exochain.scenarios.reproduce import SUMMARY_KEYS
 from exochain.scenarios.scenario import load_scenario, scenario_dir
 from exochain.scenarios.scenario_run import run_scenario
+from exochain.simulation.trajectory import Trajectory, read_trajectory
 
 ONLY = ("fig2", "fig4")
 JSON_KEYS = {
@@ -92,20 +93,21 @@ def test_json_holds_the_forces_that_ran_and_the_sync_results(
         assert data["agrees"] is True and all(data["checks"].values())
 
 
-def test_npz_holds_t_q_v_in_paper_coordinates(reproduced: tuple[Path, str, str]) -> None:
+def test_npz_is_the_trajectory_file_with_its_chain(reproduced: tuple[Path, str, str]) -> None:
     out, _, _ = reproduced
     for name in ONLY:
         run = run_scenario(name)
         with np.load(out / f"{name}.npz", allow_pickle=False) as npz:
-            assert set(npz.files) == {"t", "q", "v", "coords", "meta"}
-            np.testing.assert_allclose(npz["t"], run.trajectory.t, rtol=0, atol=0)
-            np.testing.assert_allclose(npz["q"], run.trajectory.q_paper, rtol=0, atol=0)
-            np.testing.assert_allclose(npz["v"], run.trajectory.v_paper, rtol=0, atol=0)
-            assert npz["q"].shape == (npz["t"].size, 3)
-            np.testing.assert_allclose(npz["q"][0], run.scenario.q0, atol=1e-15)
-            assert list(npz["coords"]) == ["x", "phi1", "phi2"]
-            meta = json.loads(str(npz["meta"]))
-            assert meta["model"] == "model1" and meta["load_params"] == dict(run.scenario.params)
+            assert {"t", "q", "v", "tau", "q_paper", "v_paper", "header", "urdf"} <= set(npz.files)
+            assert str(npz["urdf"]) == run.chain.urdf
+        traj = Trajectory.load(out / f"{name}.npz")
+        np.testing.assert_array_equal(traj.t, run.trajectory.t)
+        np.testing.assert_array_equal(traj.q_paper, run.trajectory.q_paper)
+        np.testing.assert_array_equal(traj.v_paper, run.trajectory.v_paper)
+        assert traj.q_paper.shape == (traj.t.size, 3)
+        np.testing.assert_allclose(traj.q_paper[0], run.scenario.q0, atol=1e-15)
+        assert traj.paper_names == ("x", "phi1", "phi2")
+        assert traj.meta["scenario"] == name and traj.meta["integrator"] == "semi-implicit"
 
 
 def test_summary_is_the_table(reproduced: tuple[Path, str, str]) -> None:
@@ -138,10 +140,13 @@ def test_progress_goes_to_stderr(reproduced: tuple[Path, str, str]) -> None:
     assert "reproduce:" not in stdout
 
 
-def test_read_npz_rebuilds_the_chain(reproduced: tuple[Path, str, str]) -> None:
+def test_read_trajectory_rebuilds_the_chain(reproduced: tuple[Path, str, str]) -> None:
     out, _, _ = reproduced
-    chain, traj = read_npz(out / "fig4.npz")
+    chain, traj = read_trajectory(out / "fig4.npz")
+    run = run_scenario("fig4")
     assert chain.name == "model1" and chain.params["m0"] == "45.21"
+    assert chain.source == "model1" and chain.urdf == run.chain.urdf
+    assert chain.g == run.chain.g and chain.paper.names == run.chain.paper.names
     np.testing.assert_allclose(chain.to_paper(traj.q), traj.q_paper, atol=1e-12)
     assert traj.joint_names == chain.joint_names
 
@@ -182,7 +187,10 @@ def test_play_rejects_a_foreign_npz(tmp_path: Path) -> None:
     np.savez(path, t=np.arange(3.0))
     code, _, err = run_main(["play", str(path)])
     assert code == 1
-    assert err == "exochain: error: other.npz: not an exochain reproduction: no 'q'\n"
+    assert err == (
+        f"exochain: error: trajectory file {str(path)!r}: not an exochain trajectory file: "
+        "no 'header' array\n"
+    )
 
 
 def test_unknown_scenario_lists_the_available_ones(tmp_path: Path) -> None:
@@ -196,19 +204,19 @@ def test_unknown_scenario_lists_the_available_ones(tmp_path: Path) -> None:
 def test_a_failure_leaves_no_half_written_files(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    real = exochain.output.playback.to_html
+    real = exochain.output.playback.page
 
-    def failing(chain: object, traj: object, path: Path, **options: object) -> Path:
-        if Path(path).stem == "fig4":
-            raise PlaybackError("disk full (test)")
-        return real(chain, traj, path, **options)  # type: ignore[arg-type]
+    def failing(chain: object, traj: object, **options: object) -> str:
+        if traj.meta.get("t_end") == load_scenario("fig4").t_end:  # type: ignore[attr-defined]
+            raise PlaybackError("cannot draw (test)")
+        return real(chain, traj, **options)  # type: ignore[arg-type]
 
-    monkeypatch.setattr(exochain.output.playback, "to_html", failing)
+    monkeypatch.setattr(exochain.output.playback, "page", failing)
     code, _, err = run_main(
         ["reproduce", "--out", str(tmp_path), "--only", "fig2,fig4", "--fps", "5"]
     )
     assert code == 1
-    assert err.endswith("\nexochain: error: fig4: disk full (test)\n")
+    assert err.endswith("\nexochain: error: fig4: cannot draw (test)\n")
     assert err.count("exochain: error") == 1
     names = sorted(p.name for p in tmp_path.iterdir())
     assert names == ["fig2.html", "fig2.json", "fig2.npz", "fig2.png"]  # complete; no fig4.*
@@ -243,3 +251,27 @@ def test_the_whole_reproduction_agrees_and_writes_every_playback(tmp_path: Path)
     rows = json.loads((tmp_path / "summary.json").read_text())
     assert len(rows) == 9 and all(row["agrees"] for row in rows)
     assert len(list(tmp_path.glob("*.html"))) == 9
+
+
+def test_two_plays_of_a_run_are_the_same_page(
+    reproduced: tuple[Path, str, str], tmp_path: Path
+) -> None:
+    out, _, _ = reproduced
+    pages = [tmp_path / "a.html", tmp_path / "b.html"]
+    for page in pages:
+        assert run_main(["play", str(out / "fig2.npz"), "--html", str(page), "--fps", "5"])[0] == 0
+    assert pages[0].read_bytes() == pages[1].read_bytes()
+    html = (out / "fig2.html").read_text()
+    assert not re.search(r"[0-9a-f]{8}-[0-9a-f]{4}-1[0-9a-f]{3}-[0-9a-f]{4}-[0-9a-f]{12}", html)
+
+
+def test_play_refuses_a_default_page_name_that_is_not_a_plain_name(
+    reproduced: tuple[Path, str, str], tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    out, _, _ = reproduced
+    hidden = tmp_path / ".hidden.npz"
+    hidden.write_bytes((out / "fig2.npz").read_bytes())
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run_main(["play", str(hidden), "--fps", "5"])
+    assert code == 1 and "file name '.hidden.html': accepted as a file name" in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".hidden.npz"]

@@ -3,16 +3,21 @@
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
-from exochain import CoordinatesError, Trajectory, load_model
+import exochain.scenarios.run
+from exochain import CoordinatesError, OutputError, PlaybackError, Trajectory, _io, load_model
 from exochain.cli import main
 from exochain.forces import exo_relay
 from exochain.models._resources import example_robot_data_share
 from exochain.scenarios.run import default_pair, default_state, run, run_limb
+from exochain.simulation.trajectory import read_trajectory
 
 SHARE = example_robot_data_share()
 HUMAN = SHARE / "example-robot-data/robots/human_description/robots/human.urdf" if SHARE else None
@@ -119,3 +124,75 @@ def test_cli_run_bad_input_is_one_line(
     code = main(["run", "--urdf", str(HUMAN), "--out", str(tmp_path), "--t-end", "0.5", *argv])
     err = capsys.readouterr().err
     assert code == 1 and err.count("\n") == 1 and fragment in err
+
+
+def test_run_writes_a_trajectory_that_plays(tmp_path: Path) -> None:
+    result = run(load_model("model1"), out=tmp_path, t_end=1.0)
+    chain, traj = read_trajectory(tmp_path / "model1.npz")
+    assert chain.urdf == result.chain.urdf
+    np.testing.assert_array_equal(traj.q, result.trajectory.q)
+
+
+def test_a_failed_playback_writes_none_of_the_files(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def failing(*args: object, **kwargs: object) -> str:
+        raise PlaybackError("cannot draw (test)")
+
+    monkeypatch.setattr(exochain.scenarios.run, "page", failing)
+    with pytest.raises(PlaybackError, match="cannot draw"):
+        run(load_model("model1"), out=tmp_path, t_end=1.0, html=True)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_robot_names_are_not_paths(tmp_path: Path) -> None:
+    text = load_model("model1").urdf.replace('<robot name="model1"', '<robot name="../../x"')
+    chain = load_model(text)
+    with pytest.raises(OutputError) as info:
+        run(chain, out=tmp_path / "out", t_end=0.1)
+    assert str(info.value) == (
+        "<string>: the robot name '../../x': accepted as a file name: 1 to 128 letters, digits, "
+        "'-', '_' and '.' (not first); name the files with --name (name=)"
+    )
+    assert list(tmp_path.iterdir()) == []  # refused before the folder was made
+    assert run(chain, out=tmp_path / "out", name="x", t_end=0.1).files["json"].name == "x.json"
+
+
+def test_a_symlink_in_the_folder_is_not_written_through(tmp_path: Path) -> None:
+    out, outside = tmp_path / "out", tmp_path / "outside.json"
+    out.mkdir()
+    outside.write_text("keep")
+    (out / "model1.json").symlink_to(outside)
+    with pytest.raises(OutputError, match=r"model1\.json': a symbolic link is in its place"):
+        run(load_model("model1"), out=out, t_end=0.1)
+    assert outside.read_text() == "keep" and [p.name for p in out.iterdir()] == ["model1.json"]
+
+
+def test_the_next_run_removes_a_killed_runs_temporaries(tmp_path: Path) -> None:
+    stale = [tmp_path / _io.temporary_name(f"model1.{kind}") for kind in ("npz", "png", "json")]
+    for path in stale:
+        path.write_bytes(b"half")  # what a run killed between write and rename leaves
+    run(load_model("model1"), out=tmp_path, t_end=0.1)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["model1.json", "model1.npz", "model1.png"]
+
+
+def test_three_concurrent_runs_into_one_folder_all_succeed(tmp_path: Path) -> None:
+    argv = [sys.executable, "-m", "exochain", "run", "--model", "model1", "--t-end", "2"]
+    env = {**os.environ, "PYTHONPATH": str(Path(__file__).resolve().parents[2])}
+    runs = [
+        subprocess.Popen(
+            [*argv, "--out", str(tmp_path)],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            env=env,
+            text=True,
+        )
+        for _ in range(3)
+    ]
+    results = [process.communicate(timeout=120) for process in runs]
+    for process, (_, err) in zip(runs, results, strict=True):
+        assert process.returncode == 0, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["model1.json", "model1.npz", "model1.png"]
+    summary = json.loads((tmp_path / "model1.json").read_text())
+    assert summary["files"] == {"npz": "model1.npz", "png": "model1.png", "json": "model1.json"}
+    assert read_trajectory(tmp_path / "model1.npz")[1].t[-1] == pytest.approx(2.0)
