@@ -4,7 +4,7 @@ Owns the `Force` interface (`base`), one module per force, and the forces a mode
 declares (`model`). Imports the chain and the errors only; the simulation imports it.
 """
 
-from exochain.forces.base import Force, LinearDamping, LinearSpring, RelayLaw
+from exochain.forces.base import Force, LinearDamping, LinearSpring, PairwiseLaw, RelayLaw
 from exochain.forces.damping import ViscousDamping
 from exochain.forces.model import exo_relay, model_forces
 from exochain.forces.relay import Relay
@@ -16,6 +16,7 @@ __all__ = [
     "Force",
     "LinearDamping",
     "LinearSpring",
+    "PairwiseLaw",
     "Relay",
     "RelayLaw",
     "Spring",

@@ -8,7 +8,8 @@ A force says what it is, so that the simulation never asks its type: the energy 
 (`Force.potential`, counted in ``Trajectory.potential``) and the force of that energy
 (`Force.conservative`, left out of the work the reference integrator integrates), its linear
 damping matrix (`Force.damping_matrix`, taken implicitly by the implicit-damping integrator),
-and whether it is an elementwise law the fast path can fuse (`Force.elementwise`).
+and whether it is an elementwise law the fast path can fuse (`Force.elementwise`) or
+spring-dampers between coordinate pairs the compiled path writes out (`Force.pairwise`).
 """
 
 from __future__ import annotations
@@ -59,6 +60,21 @@ class RelayLaw:
 
 # The laws the fast path fuses into straight-line code.
 ElementwiseLaw = LinearDamping | LinearSpring | RelayLaw
+
+
+@dataclass(frozen=True, eq=False)
+class PairwiseLaw:
+    """Spring-dampers on differences of coordinates, in pairs (the law of a `Strap`).
+
+    Pair k acts on ``s = q[second[k]] - q[first[k]]``: ``t = -stiffness[k] s - damping[k] s'``
+    is added to coordinate ``second[k]`` and subtracted from ``first[k]``. All arrays
+    (n_pairs,), the same for every batch member.
+    """
+
+    first: np.ndarray
+    second: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray
 
 
 def broadcast_parameter(values: np.ndarray, q: np.ndarray) -> np.ndarray:
@@ -136,6 +152,14 @@ class Force(abc.ABC):
 
     def elementwise(self) -> ElementwiseLaw | None:
         """Return the force as an elementwise law the fast path can fuse, or None."""
+        return None
+
+    def pairwise(self) -> PairwiseLaw | None:
+        """Return the force as spring-dampers between coordinate pairs, or None.
+
+        The compiled path writes such a law as straight-line code, as it does an elementwise
+        one.
+        """
         return None
 
 

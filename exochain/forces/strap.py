@@ -8,7 +8,7 @@ import numpy as np
 
 from exochain.chain import Chain
 from exochain.errors import ParameterError
-from exochain.forces.base import Force
+from exochain.forces.base import Force, PairwiseLaw
 
 
 class Strap(Force):
@@ -82,6 +82,12 @@ class Strap(Force):
             out[:, exo] += tau[:, k]  # a segment may carry several straps
             out[:, human] -= tau[:, k]
         return out
+
+    def pairwise(self) -> PairwiseLaw | None:
+        """Return the straps' law (None for a subclass that computes another force)."""
+        if type(self).__call__ is not Strap.__call__ or type(self).torque is not Strap.torque:
+            return None
+        return PairwiseLaw(self.human, self.exo, self.stiffness, self.damping)
 
     def __repr__(self) -> str:
         return f"Strap({list(self.pairs)!r})"

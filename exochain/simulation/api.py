@@ -193,7 +193,7 @@ def simulate(
 
     Returns:
         The `Trajectory` (arrays of shape (n_t, n)); ``meta["path"]`` names the loop that ran
-        (``"fused"``, ``"general"`` or ``"events"``).
+        (``"compiled"``, ``"fused"``, ``"general"`` or ``"events"``).
 
     Raises:
         ParameterError: Bad options or shapes.

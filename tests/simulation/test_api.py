@@ -201,7 +201,8 @@ def test_user_force_on_joint_coordinates() -> None:
         coords="joint",
         model_forces=False,
     )
-    np.testing.assert_array_equal(user.q, spring.q)
+    # The spring takes the compiled path, the user force the general loop: rounding apart.
+    np.testing.assert_allclose(user.q, spring.q, rtol=1e-12, atol=1e-15)
 
 
 @pytest.mark.parametrize(

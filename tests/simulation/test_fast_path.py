@@ -116,9 +116,9 @@ CASES: dict[str, tuple[Callable[[], object], list, list[float]]] = {
 
 
 def _both(run: Callable[..., Trajectory]) -> list[Trajectory]:
-    """The run through the general loop, then through the default (fused where it can) path."""
+    """The run through the general loop, then through the fused path."""
     general = run(integrator=SemiImplicitEuler(fused=False))
-    fast = run(integrator="semi-implicit")
+    fast = run(integrator=SemiImplicitEuler(compiled=False))
     assert (general.meta["path"], fast.meta["path"]) == ("general", "fused")
     return [general, fast]
 
@@ -235,7 +235,7 @@ def test_divergence_is_reported_at_the_same_step(
 ) -> None:
     chain = load_model(source)
     messages = []
-    for integrator in (SemiImplicitEuler(fused=False), "semi-implicit"):
+    for integrator in (SemiImplicitEuler(fused=False), SemiImplicitEuler(compiled=False)):
         with pytest.raises(SimulationDiverged, match="simulation diverged at t=") as error:
             simulate(chain, q0, v0, t_end=3.0, integrator=integrator, **{"dt": 1e-3, **options})
         messages.append(str(error.value))

@@ -14,6 +14,7 @@ from exochain import (
     load_model,
     simulate,
 )
+from exochain.simulation.integrators import SemiImplicitEuler
 from tests.conftest import PENDULUM_URDF
 from tests.simulation.test_api import PENDULUM_OMEGA, _smooth_case
 
@@ -126,7 +127,9 @@ def test_stiff_damping_diverges_explicitly_and_not_implicitly() -> None:
 def test_reference_starts_coupled_relays_at_rest_consistently() -> None:
     # All four legs' relays start at zero velocity; leg B's shank has no free acceleration of
     # its own (a straight leg), the others' relays decide its direction. The reference once
-    # restarted at t = 0 for ever here; fixed-step runs must converge to it.
+    # restarted at t = 0 for ever here; fixed-step runs must converge to it. Both shanks' free
+    # accelerations are zero up to rounding (+-9e-16), whose sign the relays take: Pinocchio's
+    # rounding (the reference's) decides, so the fixed-step runs use Pinocchio's ABA too.
     chain = load_model("model2")
     forces = [
         Relay([0, 0.5, 0.2, 0.5, 0.2]),
@@ -139,7 +142,15 @@ def test_reference_starts_coupled_relays_at_rest_consistently() -> None:
     errors = [
         np.max(
             np.abs(
-                simulate(chain, q0, v0, dt=dt, record_every=round(0.01 / dt), **kwargs).q
+                simulate(
+                    chain,
+                    q0,
+                    v0,
+                    dt=dt,
+                    record_every=round(0.01 / dt),
+                    integrator=SemiImplicitEuler(compiled=False),
+                    **kwargs,
+                ).q
                 - reference.q
             )
         )
@@ -164,12 +175,15 @@ def test_the_registry_lists_each_integrator_once() -> None:
 
 
 def test_an_integrator_object_is_taken_as_it_is() -> None:
-    from exochain.simulation.integrators import SemiImplicitEuler
 
     chain = exochain.load_model("model1")
-    fused = exochain.simulate(chain, [0, 0.3, 0], [0, 0, 0], t_end=0.5, dt=1e-3)
-    general = exochain.simulate(
-        chain, [0, 0.3, 0], [0, 0, 0], t_end=0.5, dt=1e-3, integrator=SemiImplicitEuler(fused=False)
-    )
+
+    def run(integrator: SemiImplicitEuler) -> exochain.Trajectory:
+        return exochain.simulate(
+            chain, [0, 0.3, 0], [0, 0, 0], t_end=0.5, dt=1e-3, integrator=integrator
+        )
+
+    fused = run(SemiImplicitEuler(compiled=False))
+    general = run(SemiImplicitEuler(fused=False))
     assert (fused.meta["path"], general.meta["path"]) == ("fused", "general")
     np.testing.assert_array_equal(fused.q, general.q)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from exochain.errors import ParameterError
+from exochain.simulation._compiled import stepper as compiled
 from exochain.simulation._fast.stepper import FastStepper, supports
 from exochain.simulation.integrators.base import FixedStep, Run, integrate_positions
 from exochain.simulation.system import System
@@ -13,16 +15,22 @@ class SemiImplicitEuler(FixedStep):
     """``v += dt aba(q, v, tau)``, then ``q = integrate(q, dt v)``: first order, symplectic.
 
     Args:
-        fused: Run the fused fast path when the system supports it (`FastStepper`): the same
-            numbers as the general loop, several times faster. False always runs the general
-            loop (the benchmarks and tests compare the two).
+        fused: Run a fast path when the system supports it: the same numbers as the general
+            loop, several times faster. False always runs the general loop (the benchmarks
+            and tests compare the two).
+        compiled: The compiled path (the whole run as generated C, `exochain.simulation.
+            _compiled`): None (default) runs it where the system supports it and a C compiler
+            is found, else the fused NumPy path (`FastStepper`); False never runs it (the
+            fused path or the general loop); True requires it (`ParameterError` where it
+            cannot run).
     """
 
     name = "semi-implicit"
     order = 1
 
-    def __init__(self, *, fused: bool = True) -> None:
+    def __init__(self, *, fused: bool = True, compiled: bool | None = None) -> None:
         self.fused = fused
+        self.compiled = compiled
 
     def step(
         self, system: System, t: float, q: np.ndarray, v: np.ndarray, dt: float
@@ -33,10 +41,24 @@ class SemiImplicitEuler(FixedStep):
         return integrate_positions(system, q, dt * v_next), v_next, tau
 
     def steps(self, run: Run, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, str]:
-        """Run the fused fast path where the system supports it, else the general loop."""
+        """Run the compiled or the fused path where the system supports it, else the loop."""
+        records = run.records
+        stepper = self._compiled(run.system)
+        if stepper is not None:
+            options = run.options
+            q, v, dead_from = stepper.run(
+                q,
+                v,
+                dt=options.dt,
+                steps=options.steps,
+                record_every=options.record_every,
+                guard=run.guard,
+                out=(records.q, records.v, records.tau),
+            )
+            records.diverged_from[:] = dead_from
+            return q, v, "compiled"
         if not (self.fused and supports(run.system)):
             return super().steps(run, q, v)
-        records = run.records
         q, v, dead_from = FastStepper(run.system, run.options.dt).run(
             q,
             v,
@@ -48,5 +70,18 @@ class SemiImplicitEuler(FixedStep):
         records.diverged_from[:] = dead_from
         return q, v, "fused"
 
+    def _compiled(self, system: System) -> compiled.CompiledStepper | None:
+        """The compiled run of ``system`` if this integrator takes it, else None."""
+        if not self.fused or self.compiled is False:
+            return None
+        stepper = compiled.compiled_stepper(system) if compiled.supports(system) else None
+        if stepper is None and self.compiled:
+            raise ParameterError(
+                "SemiImplicitEuler(compiled=True): the compiled path cannot run this system "
+                "(it needs revolute and prismatic joints, forces with an elementwise or "
+                "pairwise law, and a C compiler: $CC or cc)"
+            )
+        return stepper
+
     def __repr__(self) -> str:
-        return f"SemiImplicitEuler(fused={self.fused})"
+        return f"SemiImplicitEuler(fused={self.fused}, compiled={self.compiled})"

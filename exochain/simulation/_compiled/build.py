@@ -1,0 +1,173 @@
+"""Compile generated C once per machine and compiler, cache it on disk, load it with ctypes.
+
+The cache directory is ``$EXOCHAIN_CACHE_DIR``, else ``$XDG_CACHE_HOME/exochain``, else
+``~/.cache/exochain``. An entry is ``<key>.so`` (and its source ``<key>.c``, for reading),
+the key a hash of the generated code, the compiler's identity (its resolved path, size and
+modification time: a new compiler is a new key, without running it), the flags and the
+machine's architecture. Processes share entries safely: each compiles to a unique temporary
+name and renames it over the entry (atomic), so a reader sees a whole object or none; a second
+process finds the entry and compiles nothing. An entry that does not load, or whose
+``exochain_key()`` is not its key (a truncated or foreign file), is rebuilt.
+
+Flags: ``-O2 -fPIC -shared -ffp-contract=off -fno-math-errno`` and OpenMP when the compiler
+has it (without, a batch runs on one thread). No ``-march=native``: the object runs on any CPU
+of the architecture (a cache in a home directory shared by machines of several generations),
+and without fused multiply-adds the arithmetic is that of NumPy and Pinocchio's steps.
+
+No compiler (``$CC`` or ``cc`` not found) or a failed build is not an error: `load` returns
+None and the caller takes the NumPy fast path.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import functools
+import hashlib
+import os
+import platform
+import shutil
+import subprocess
+import sys
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+VERSION = "1"  # of the generated code's conventions: a change makes new keys
+FLAGS = ("-O2", "-fPIC", "-shared", "-ffp-contract=off", "-fno-math-errno")
+OPENMP = "-fopenmp"
+_DOUBLE_P = ctypes.c_void_p
+_ARGTYPES: list = [
+    ctypes.c_long,  # B
+    ctypes.c_long,  # steps
+    ctypes.c_long,  # every
+    ctypes.c_long,  # records
+    ctypes.c_int,  # threads
+    ctypes.c_double,  # dt
+    *[_DOUBLE_P] * 3,  # q0, v0, P
+    ctypes.c_long,  # pstride
+    *[_DOUBLE_P] * 8,  # lower, upper, Q, V, TAU, qf, vf, bad
+]
+
+
+@dataclass(frozen=True)
+class Compiler:
+    """A C compiler found on this machine.
+
+    Attributes:
+        path: Its resolved path.
+        identity: What the cache key knows of it (path, size, modification time, machine).
+    """
+
+    path: str
+    identity: str
+
+
+def cache_dir() -> Path:
+    """Return the directory of the compiled objects (not created)."""
+    explicit = os.environ.get("EXOCHAIN_CACHE_DIR")
+    if explicit:
+        return Path(explicit)
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "exochain"
+
+
+def compiler() -> Compiler | None:
+    """Return the C compiler (``$CC``, else ``cc``), or None if there is none."""
+    return _compiler(os.environ.get("CC") or "cc")
+
+
+@functools.lru_cache(maxsize=8)
+def _compiler(name: str) -> Compiler | None:
+    found = shutil.which(name)
+    if found is None:
+        return None
+    path = os.path.realpath(found)
+    try:
+        stat = Path(path).stat()
+    except OSError:
+        return None
+    identity = f"{path}|{stat.st_size}|{stat.st_mtime_ns}|{platform.machine()}|{sys.platform}"
+    return Compiler(path, identity)
+
+
+def key_of(source: str, cc: Compiler) -> str:
+    """Return the cache key of ``source`` compiled by ``cc``."""
+    text = "\0".join((VERSION, cc.identity, " ".join(FLAGS), source))
+    return hashlib.sha256(text.encode()).hexdigest()[:32]
+
+
+# Loaded objects of this process, by key, and keys that failed to build here.
+_LOADED: dict[str, ctypes._CFuncPtr] = {}  # type: ignore[name-defined]
+_FAILED: set[str] = set()
+
+
+def load(body: str, key_line: str) -> ctypes._CFuncPtr | None:  # type: ignore[name-defined]
+    """Return ``exochain_run`` of the compiled ``body``, building it if needed; None if not.
+
+    Args:
+        body: The C source with the placeholder line ``key_line`` for its key.
+        key_line: The line to replace by ``#define KEY "<key>"``.
+    """
+    cc = compiler()
+    if cc is None:
+        return None
+    key = key_of(body, cc)
+    if key in _LOADED:
+        return _LOADED[key]
+    if key in _FAILED:
+        return None
+    source = body.replace(key_line, f'#define KEY "{key}"', 1)
+    directory = cache_dir()
+    target = directory / f"{key}.so"
+    function = _open(target, key)
+    if function is None:
+        try:
+            _build(cc, source, directory, target)
+        except (OSError, subprocess.SubprocessError):
+            _FAILED.add(key)
+            return None
+        function = _open(target, key)
+        if function is None:  # pragma: no cover - a compiler that writes a broken object
+            _FAILED.add(key)
+            return None
+    _LOADED[key] = function
+    return function
+
+
+def _open(path: Path, key: str) -> ctypes._CFuncPtr | None:  # type: ignore[name-defined]
+    """Load the entry at ``path`` if it is whole and is ``key``'s, else None."""
+    if not path.is_file():
+        return None
+    try:
+        library = ctypes.CDLL(str(path))
+        reported = library.exochain_key
+        reported.restype = ctypes.c_char_p
+        if reported() != key.encode():
+            return None
+        function = library.exochain_run
+    except (OSError, AttributeError):
+        return None
+    function.argtypes = _ARGTYPES
+    function.restype = None
+    return function
+
+
+def _build(cc: Compiler, source: str, directory: Path, target: Path) -> None:
+    """Compile ``source`` into ``target`` through a unique temporary name, atomically."""
+    directory.mkdir(parents=True, exist_ok=True)
+    fd, temporary = tempfile.mkstemp(prefix=f".{target.stem}.", suffix=".so", dir=directory)
+    os.close(fd)
+    c_file = Path(temporary).with_suffix(".c")
+    try:
+        c_file.write_text(source, encoding="utf-8")
+        command = [cc.path, *FLAGS, "-o", temporary, str(c_file), "-lm"]
+        done = subprocess.run(
+            [*command[:1], OPENMP, *command[1:]], capture_output=True, timeout=300
+        )
+        if done.returncode != 0:  # no OpenMP: one thread per batch
+            subprocess.run(command, capture_output=True, timeout=300, check=True)
+        Path(temporary).replace(target)
+        c_file.replace(target.with_suffix(".c"))
+    finally:
+        for leftover in (Path(temporary), c_file):
+            leftover.unlink(missing_ok=True)

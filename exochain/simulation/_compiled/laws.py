@@ -1,0 +1,152 @@
+"""The generalized force of a `System` traced on symbols, its parameters a per-member table.
+
+Every force of the system must have an elementwise law (`Force.elementwise`: dampers, springs,
+relays) or a pairwise one (`Force.pairwise`: straps). `trace_forces` writes ``tau`` as symbols
+of the inputs ``q[k]``, ``v[k]``, the hard relays' switch values ``s[j]`` and the parameters
+``P[m]``; as `System.generalized_force` does, joint-coordinate terms add to ``tau`` and
+paper-coordinate terms are summed apart and mapped by ``T^T`` (``T`` folded in as numbers).
+
+A parameter enters the code only for a coordinate where some member has it nonzero (the
+others are structural zeros); its values, one row per member, go into `ForceTrace.table`, so
+one compiled object serves every gain and stiffness of the same structure.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from exochain.forces import LinearDamping, LinearSpring, PairwiseLaw, RelayLaw
+from exochain.simulation._compiled.tracer import Graph, Sym, saturate, tanh, total
+from exochain.simulation.system import System
+
+
+@dataclass(frozen=True, eq=False)
+class RelaySlot:
+    """One driven coordinate of a hard relay: its switch value ``s[index]``.
+
+    Attributes:
+        rate: Its velocity (paper or joint) as a symbol of the inputs ``x[k]``.
+        gain: The parameter index ``P[gain]`` of its gain.
+    """
+
+    rate: Sym
+    gain: int
+
+
+@dataclass(frozen=True, eq=False)
+class ForceTrace:
+    """The traced generalized force.
+
+    Attributes:
+        graph: The graph of ``tau``.
+        tau: The joint-space force, one symbol per coordinate.
+        table: (B, P) the parameter values of each member.
+        slots: The hard relays' driven coordinates, in the order of ``s``.
+        rates: The graph of the slots' rates (inputs ``x[k]``).
+    """
+
+    graph: Graph
+    tau: list[Sym]
+    table: np.ndarray
+    slots: list[RelaySlot]
+    rates: Graph
+
+
+def laws(system: System) -> list[object] | None:
+    """Return each force's elementwise or pairwise law, or None if one has neither."""
+    found: list[object] = []
+    for force in system.forces:
+        law = force.elementwise() or force.pairwise()
+        if law is None:
+            return None
+        found.append(law)
+    return found
+
+
+class _Tracer:
+    def __init__(self, system: System) -> None:
+        self.g = Graph()
+        self.rates = Graph()
+        n = system.chain.nv
+        self.n = n
+        self.columns: list[np.ndarray] = []
+        self.slots: list[RelaySlot] = []
+        self.q = [self.g.input(f"q[{k}]") for k in range(n)]
+        self.v = [self.g.input(f"v[{k}]") for k in range(n)]
+        x = [self.rates.input(f"x[{k}]") for k in range(n)]
+        T = np.eye(n) if system.T is None else np.asarray(system.T, dtype=float)
+        self.T = T
+        self.own = {
+            "joint": (self.q, self.v, x),
+            "paper": (self._map(T, self.q), self._map(T, self.v), self._map(T, x)),
+        }
+
+    def _map(self, T: np.ndarray, x: list[Sym]) -> list[Sym]:
+        g = x[0].graph
+        return [total((float(T[i, j]) * x[j] for j in range(self.n)), g) for i in range(self.n)]
+
+    def param(self, column: np.ndarray) -> Sym:
+        """The symbol of a (B,) parameter column, a constant 0 if it is zero for every member."""
+        column = np.asarray(column, dtype=float)
+        if not np.any(column):
+            return self.g.const(0.0)
+        self.columns.append(column)
+        return self.g.input(f"P[{len(self.columns) - 1}]")
+
+    def term(self, law: object, coords: str) -> list[Sym]:
+        """The force of one law in its own coordinates."""
+        q, v, x = self.own[coords]
+        zero = self.g.const(0.0)
+        if isinstance(law, LinearDamping):
+            return [-(self.param(law.coefficients[:, k]) * v[k]) for k in range(self.n)]
+        if isinstance(law, LinearSpring):
+            out = []
+            for k in range(self.n):
+                c = self.param(law.stiffness[:, k])
+                rest = self.param(law.rest[:, k]) if not c.is_zero() else zero
+                out.append(-(c * (q[k] - rest)))
+            return out
+        if isinstance(law, RelayLaw):
+            return [self._relay(law, k, v[k], x[k]) for k in range(self.n)]
+        assert isinstance(law, PairwiseLaw)
+        out = [zero] * self.n
+        for k in range(len(law.first)):
+            h, e = int(law.first[k]), int(law.second[k])
+            c, d = self.param(law.stiffness[k : k + 1]), self.param(law.damping[k : k + 1])
+            t = -(c * (q[e] - q[h])) - d * (v[e] - v[h])
+            out[e], out[h] = out[e] + t, out[h] - t
+        return out
+
+    def _relay(self, law: RelayLaw, k: int, v: Sym, x: Sym) -> Sym:
+        gain = self.param(law.gains[:, k])
+        if gain.is_zero():
+            return gain
+        if law.smoothing is None:
+            self.slots.append(RelaySlot(x, len(self.columns) - 1))
+            return gain * self.g.input(f"s[{len(self.slots) - 1}]")
+        ratio = v / law.eps
+        return gain * (tanh(ratio) if law.smoothing == "tanh" else saturate(ratio))
+
+
+def trace_forces(system: System, batch: int) -> ForceTrace:
+    """Return the system's generalized force traced (every force has a law, see `laws`)."""
+    found = laws(system)
+    assert found is not None, "the system has a force without an elementwise or pairwise law"
+    tracer = _Tracer(system)
+    g, n = tracer.g, tracer.n
+    sums = {"joint": [g.const(0.0)] * n, "paper": [g.const(0.0)] * n}
+    for force, law in zip(system.forces, found, strict=True):
+        sums[force.coords] = [
+            a + b for a, b in zip(sums[force.coords], tracer.term(law, force.coords), strict=True)
+        ]
+    paper = sums["paper"]
+    T = tracer.T
+    tau = [
+        a + total((float(T[i, j]) * paper[i] for i in range(n)), g)
+        for j, a in enumerate(sums["joint"])
+    ]
+    columns = [np.broadcast_to(c, (batch,)) for c in tracer.columns]
+    table = np.column_stack(columns) if columns else np.zeros((batch, 0))
+    return ForceTrace(g, tau, np.ascontiguousarray(table), tracer.slots, tracer.rates)

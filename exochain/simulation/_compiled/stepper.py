@@ -1,0 +1,145 @@
+"""The compiled path of the semi-implicit loop: one call of generated C per run.
+
+For a `System` on a chain of revolute and prismatic joints whose forces all have an
+elementwise or pairwise law (`laws`), `compiled_stepper` traces the forces (`laws`) and the
+ABA (`aba`, once per chain), writes the whole run as C (`codegen`), and loads the object that
+`build` compiled once (cached on disk). `CompiledStepper.run` calls it once for all members
+and steps, then does what the general loop does with the outcome: the same first diverged step
+(`SimulationDiverged` with the same message), diverged members parked at rest and their
+records NaN from there.
+
+`supports` asks the structure only; `compiled_stepper` returns None where there is no
+compiler or the build failed: the caller then takes the NumPy fast path.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import weakref
+
+import numpy as np
+
+from exochain.chain import Chain
+from exochain.errors import SimulationDiverged
+from exochain.simulation._compiled import build, codegen
+from exochain.simulation._compiled.aba import joint_axes, trace_aba
+from exochain.simulation._compiled.laws import laws, trace_forces
+from exochain.simulation._compiled.tracer import Graph
+from exochain.simulation.guard import Guard
+from exochain.simulation.system import ParallelAba, SingleAba, System
+
+_KEY_LINE = '#define KEY "{key}"'
+_ABA_LINES: weakref.WeakKeyDictionary[Chain, tuple[Graph, list]] = weakref.WeakKeyDictionary()
+
+
+def supports(system: System) -> bool:
+    """Whether the compiled path can run this system's semi-implicit steps (a compiler aside)."""
+    model = system.chain.model
+    return (
+        system.chain.nq == system.chain.nv
+        and isinstance(system.aba, SingleAba | ParallelAba)
+        and joint_axes(model) is not None
+        and laws(system) is not None
+    )
+
+
+def traced_aba(chain: Chain) -> tuple[Graph, list]:
+    """Return the chain's ABA traced on inputs ``q[k]``, ``v[k]``, ``tau[k]`` (cached)."""
+    found = _ABA_LINES.get(chain)
+    if found is None:
+        g = Graph()
+        n = chain.nv
+        q, v, tau = ([g.input(f"{name}[{k}]") for k in range(n)] for name in ("q", "v", "tau"))
+        found = (g, trace_aba(chain.model, q, v, tau, g))
+        _ABA_LINES[chain] = found
+    return found
+
+
+class CompiledStepper:
+    """Semi-implicit Euler runs of a `System` as one call of compiled C.
+
+    Attributes:
+        source: The generated C (with the key placeholder).
+        table: (B, P) the per-member parameters the code reads.
+    """
+
+    def __init__(
+        self,
+        system: System,
+        function: ctypes._CFuncPtr,  # type: ignore[name-defined]
+        source: str,
+        table: np.ndarray,
+    ) -> None:
+        self.system = system
+        self.function = function
+        self.source = source
+        self.table = table
+        aba = system.aba
+        self.threads = aba.threads if isinstance(aba, ParallelAba) else 1
+
+    def run(
+        self,
+        q: np.ndarray,
+        v: np.ndarray,
+        *,
+        dt: float,
+        steps: int,
+        record_every: int,
+        guard: Guard,
+        out: tuple[np.ndarray, np.ndarray, np.ndarray],
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Run ``steps`` steps from (B, n) states, recording into Q, V, TAU (B, records, n).
+
+        Returns:
+            The final q, v (B, n) and each member's first diverged record index (``records``
+            for none), as the general loop computes them.
+
+        Raises:
+            SimulationDiverged: In ``"raise"`` mode, at the general loop's first bad step.
+        """
+        B, n = q.shape
+        Q, V, TAU = out
+        records = Q.shape[1]
+        q0, v0 = np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(v, dtype=float)
+        qf, vf = np.empty((B, n)), np.empty((B, n))
+        bad = np.empty(B, dtype=np.int_)
+        table = self.table
+        lower = np.ascontiguousarray(guard.lower, dtype=float)
+        upper = np.ascontiguousarray(guard.upper, dtype=float)
+        arrays = (q0, v0, table, lower, upper, Q, V, TAU, qf, vf, bad)
+        assert all(a.flags.c_contiguous for a in arrays)
+        pointers = [a.ctypes.data for a in arrays]
+        self.function(
+            B, steps, record_every, records, self.threads, dt,
+            *pointers[:3], table.shape[1], *pointers[3:],
+        )  # fmt: skip
+        diverged = bad >= 0
+        dead_from = np.full(B, records)
+        if diverged.any():
+            if guard.raise_:
+                first = int(np.argmin(np.where(diverged, bad, steps)))
+                t = (int(bad[first]) + 1) * dt
+                raise SimulationDiverged(guard.message(t, qf[first], vf[first]))
+            dead_from[diverged] = -(-(bad[diverged] + 1) // record_every)
+            qf[diverged], vf[diverged] = q0[diverged], 0.0  # parked at rest
+        return qf, vf, dead_from
+
+
+def compiled_stepper(system: System) -> CompiledStepper | None:
+    """Return the compiled run of ``system`` (`supports` holds), or None without a compiler."""
+    if build.compiler() is None:
+        return None
+    batch = system.aba.out.shape[1] if isinstance(system.aba, ParallelAba) else 1
+    forces = trace_forces(system, batch)
+    aba = traced_aba(system.chain)
+    body = codegen.run_source(
+        n=system.chain.nv,
+        forces=(forces.graph, forces.tau),
+        aba=aba,
+        rates=(forces.rates, [slot.rate for slot in forces.slots]),
+        gains=[slot.gain for slot in forces.slots],
+    )
+    function = build.load(body, _KEY_LINE)
+    if function is None:
+        return None
+    return CompiledStepper(system, function, body, forces.table)
