@@ -1,0 +1,265 @@
+"""The compiled path (the whole run as generated C) against the general loop, MuJoCo, the cache."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from exochain import (
+    ParameterError,
+    Relay,
+    SimulationDiverged,
+    Spring,
+    Strap,
+    Trajectory,
+    UserForce,
+    ViscousDamping,
+    load_model,
+    simulate,
+    simulate_batch,
+)
+from exochain.simulation._compiled import build
+from exochain.simulation.integrators import SemiImplicitEuler
+from tests.conftest import DISTRIBUTED
+from tests.simulation.test_fast_path import CASES
+from tests.simulation.test_tracer import human_legs
+
+pytestmark = pytest.mark.skipif(build.compiler() is None, reason="no C compiler")
+COMPILED = SemiImplicitEuler(compiled=True)
+GENERAL = SemiImplicitEuler(fused=False)
+
+
+def _both(run: Callable[..., Trajectory]) -> tuple[Trajectory, Trajectory]:
+    general, compiled = run(integrator=GENERAL), run(integrator=COMPILED)
+    assert (general.meta["path"], compiled.meta["path"]) == ("general", "compiled")
+    return general, compiled
+
+
+def _assert_close(general: Trajectory, compiled: Trajectory) -> None:
+    for name in ("t", "q", "v", "tau", "q_paper", "v_paper", "kinetic", "potential"):
+        expected, actual = getattr(general, name), getattr(compiled, name)
+        if expected is None:
+            assert actual is None
+            continue
+        np.testing.assert_array_equal(np.isnan(actual), np.isnan(expected), err_msg=name)
+        np.testing.assert_allclose(actual, expected, rtol=1e-12, atol=1e-12, err_msg=name)
+    assert {**compiled.meta, "path": ""} == {**general.meta, "path": ""}
+
+
+@pytest.mark.parametrize("record_every", [1, 3])
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_single_run_is_the_general_run(case: str, record_every: int) -> None:
+    make, forces, q0 = CASES[case]
+    chain = make()
+    general, compiled = _both(
+        lambda **kw: simulate(
+            chain,
+            q0,
+            np.zeros(len(q0)),
+            forces=forces,
+            t_end=1.5,
+            dt=1e-3,
+            record_every=record_every,
+            **kw,
+        )
+    )
+    _assert_close(general, compiled)
+
+
+@pytest.mark.parametrize("record_every", [1, 4])
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_batch_is_the_general_batch(case: str, record_every: int, rng: np.random.Generator) -> None:
+    make, forces, q0 = CASES[case]
+    chain = make()
+    B, n = 6, len(q0)
+    q0s = np.asarray(q0) + rng.uniform(-0.2, 0.2, (B, n)) * (np.arange(n) > 0)
+    v0s = rng.uniform(-1.0, 1.0, (B, n))
+    v0s[::2] = 0.0  # half the members start at rest: hard relays resolve their signs
+    general, compiled = _both(
+        lambda **kw: simulate_batch(
+            chain,
+            q0s,
+            v0s,
+            forces=forces,
+            t_end=1.0,
+            dt=1e-3,
+            record_every=record_every,
+            threads=2,
+            **kw,
+        )
+    )
+    _assert_close(general, compiled)
+
+
+def test_per_member_parameters(rng: np.random.Generator) -> None:
+    chain = load_model("model1", c_x=800.0, k0=20.0, k1=0.4, k2=0.4)
+    members = 7
+    q0s = np.column_stack([np.zeros(members), rng.uniform(-0.5, 0.5, (members, 2))])
+    gains = np.column_stack([np.zeros(members), rng.uniform(0.5, 2.0, (members, 2))])
+    forces = [
+        Relay(gains),
+        Spring(rng.uniform(0.0, 200.0, (members, 3)), rest=rng.uniform(-0.1, 0.1, (members, 3))),
+        ViscousDamping(rng.uniform(0.0, 0.5, (members, 3)), coords="joint"),
+    ]
+    general, compiled = _both(
+        lambda **kw: simulate_batch(
+            chain, q0s, np.zeros((members, 3)), forces=forces, t_end=1.0, dt=1e-3, **kw
+        )
+    )
+    _assert_close(general, compiled)
+
+
+@pytest.mark.parametrize("batch", [1, 5])
+def test_straps_on_the_strapped_exoskeleton(batch: int, rng: np.random.Generator) -> None:
+    chain = load_model("exo_strapped", c_strap1=250.0, d_strap1=2.0, k1=0.3, c_x=500.0)
+    n = chain.nv
+    extra = [Strap([("phi2", "phi1_exo", 80.0, 0.5)]), Relay({"phi1": 1.0, "phi3": 0.5})]
+    q0s = rng.uniform(-0.2, 0.2, (batch, n)) * (np.arange(n) > 0)
+    general, compiled = _both(
+        lambda **kw: simulate_batch(
+            chain, q0s, np.zeros((batch, n)), forces=extra, t_end=0.5, dt=1e-3, **kw
+        )
+    )
+    _assert_close(general, compiled)
+
+
+def test_reduced_human_legs(rng: np.random.Generator) -> None:
+    chain = human_legs()
+    n = chain.nv
+    forces = [ViscousDamping(0.5, coords="joint"), Relay(rng.uniform(0.0, 3.0, n), coords="joint")]
+    q0s = rng.uniform(-0.3, 0.3, (4, n)) * (np.arange(n) > 0)
+    v0s = rng.uniform(-0.5, 0.5, (4, n))
+    v0s[:2] = 0.0
+    general, compiled = _both(
+        lambda **kw: simulate_batch(chain, q0s, v0s, forces=forces, t_end=0.5, dt=1e-3, **kw)
+    )
+    _assert_close(general, compiled)
+
+
+@pytest.mark.parametrize(
+    ("source", "q0", "v0", "options"),
+    [
+        ("model1", [0.0, 0.0, 0.0], [0.0, 30.0, 0.0], {}),
+        ("model1", [0.0, 0.0, 0.0], [0.0, 30.0, 0.0], {"record_every": 10, "forces": [Relay(1.0)]}),
+    ],
+)
+def test_divergence_is_reported_at_the_same_step(
+    source: str, q0: list, v0: list, options: dict
+) -> None:
+    chain = load_model(source)
+    messages = []
+    for integrator in (GENERAL, COMPILED):
+        with pytest.raises(SimulationDiverged, match="simulation diverged at t=") as error:
+            simulate(chain, q0, v0, t_end=3.0, integrator=integrator, **{"dt": 1e-3, **options})
+        messages.append(str(error.value))
+    assert messages[0] == messages[1]
+
+
+def test_diverged_members_are_marked_the_same() -> None:
+    chain = load_model("model1")
+    q0s = np.zeros((4, 3))
+    v0s = np.array([[0, 0.5, 0], [0, 30.0, 0], [0, 0, 0], [0, 0, -25.0]])
+    for relay in (Relay([0, 0.5, 0.5]), Relay([0, 0.5, 0.5], smoothing="saturation")):
+        general, compiled = _both(
+            lambda relay=relay, **kw: simulate_batch(
+                chain,
+                q0s,
+                v0s,
+                forces=[relay],
+                t_end=2.0,
+                dt=1e-3,
+                on_divergence="nan",
+                record_every=3,
+                **kw,
+            )
+        )
+        _assert_close(general, compiled)
+        assert compiled.meta["diverged"] == [False, True, False, True]
+
+
+def test_matches_mujoco_step_for_step() -> None:
+    mujoco = pytest.importorskip("mujoco")
+    dt, steps = 1e-3, 1000
+    chain = load_model(
+        "model1", **DISTRIBUTED, c_x=300.0, k0=2.0, k1=0.4, k2=0.3, link_damping="relative"
+    )
+    model = mujoco.MjModel.from_xml_string(chain.urdf)
+    model.opt.timestep = dt
+    model.opt.integrator = mujoco.mjtIntegrator.mjINT_EULER
+    model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_EULERDAMP
+    model.jnt_stiffness[0] = 300.0
+    data = mujoco.MjData(model)
+    q0, v0 = np.array([0.05, 0.6, -0.4]), np.array([0.0, 0.3, -1.0])
+    data.qpos[:], data.qvel[:] = q0, v0
+    qs = [q0.copy()]
+    for _ in range(steps):
+        mujoco.mj_step(model, data)
+        qs.append(data.qpos.copy())
+    traj = simulate(chain, q0, v0, t_end=steps * dt, dt=dt, coords="joint", integrator=COMPILED)
+    assert traj.meta["path"] == "compiled"
+    np.testing.assert_allclose(traj.q, np.array(qs), rtol=0, atol=1e-10)
+    np.testing.assert_allclose(traj.v[-1], data.qvel, rtol=0, atol=1e-10)
+
+
+def test_default_path_is_compiled_and_can_be_switched_off() -> None:
+    chain = load_model("model1")
+    run = lambda **kw: simulate(chain, [0, 0.3, 0], [0, 0, 0], t_end=0.1, dt=1e-3, **kw)  # noqa: E731
+    assert run().meta["path"] == "compiled"
+    assert run(integrator=SemiImplicitEuler(compiled=False)).meta["path"] == "fused"
+    assert run(integrator=SemiImplicitEuler(fused=False)).meta["path"] == "general"
+    user = [UserForce(lambda t, q, v: -0.5 * v)]
+    assert run(forces=user).meta["path"] == "general"
+    with pytest.raises(ParameterError, match="compiled path cannot run"):
+        run(forces=user, integrator=COMPILED)
+
+
+_PROCESS = """
+import numpy as np
+from exochain import Relay, load_model, simulate
+from exochain.simulation._compiled import build
+chain = load_model("model2", k1=0.3)
+traj = simulate(chain, [0, 0.3, 0.1, -0.3, 0.2], np.zeros(5), forces=[Relay([0, 1, 0, 1, 0])],
+                t_end=0.2, dt=1e-3)
+print(traj.meta["path"], traj.q[-1].tolist())
+"""
+
+
+def _process(cache: Path, **env: str) -> tuple[str, str]:
+    environment = {**os.environ, "EXOCHAIN_CACHE_DIR": str(cache), **env}
+    done = subprocess.run(
+        [sys.executable, "-c", _PROCESS],
+        capture_output=True,
+        text=True,
+        env=environment,
+        cwd=Path(__file__).resolve().parents[2],
+        check=True,
+    )
+    path, _, q = done.stdout.strip().partition(" ")
+    return path, q
+
+
+def test_a_second_process_compiles_nothing_and_a_corrupt_entry_is_rebuilt(tmp_path: Path) -> None:
+    cache = tmp_path / "cache"
+    first = _process(cache)
+    assert first[0] == "compiled"
+    objects = sorted(cache.glob("*.so"))
+    assert len(objects) == 1 and objects[0].with_suffix(".c").is_file()
+    stamp = objects[0].stat().st_mtime_ns
+    assert _process(cache) == first
+    assert objects[0].stat().st_mtime_ns == stamp  # not rebuilt
+    assert sorted(cache.iterdir()) == sorted([objects[0], objects[0].with_suffix(".c")])
+    objects[0].write_bytes(objects[0].read_bytes()[:200])  # truncated
+    assert _process(cache) == first
+    assert objects[0].stat().st_size > 200
+
+
+def test_without_a_compiler_the_fused_path_runs(tmp_path: Path) -> None:
+    path, q = _process(tmp_path / "cache", CC=str(tmp_path / "no-such-compiler"))
+    assert path == "fused" and q
+    assert not (tmp_path / "cache").exists()
