@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 import exochain
@@ -24,6 +26,36 @@ def exo_single(case: _models.Case, q0: np.ndarray, v0: np.ndarray, steps: int, *
 
 def exo_general(case: _models.Case, q0: np.ndarray, v0: np.ndarray, steps: int, **options):
     return exo_single(case, q0, v0, steps, integrator=SemiImplicitEuler(fused=False), **options)
+
+
+FUSED = SemiImplicitEuler(compiled=False)  # the NumPy fast path, the compiled path off
+
+
+def first_call(run) -> dict[str, float]:
+    """Seconds of a run's first call in a fresh cache (trace, C, compile, load) and the next."""
+    import os
+    import tempfile
+
+    from exochain.simulation._compiled import build, stepper
+
+    before = os.environ.get("EXOCHAIN_CACHE_DIR")
+    with tempfile.TemporaryDirectory() as cache:
+        os.environ["EXOCHAIN_CACHE_DIR"] = cache
+        build._LOADED.clear()
+        stepper._RUNS.clear()
+        started = time.perf_counter()
+        run()
+        first = time.perf_counter() - started
+        stepper._RUNS.clear()  # a new process: the object is on disk, the code is generated
+        build._LOADED.clear()
+        started = time.perf_counter()
+        run()
+        cached = time.perf_counter() - started
+    if before is None:
+        os.environ.pop("EXOCHAIN_CACHE_DIR")
+    else:
+        os.environ["EXOCHAIN_CACHE_DIR"] = before
+    return {"first call, fresh cache (s)": first, "first call, object on disk (s)": cached}
 
 
 def exo_batch(
@@ -131,20 +163,26 @@ def single(name: str, *, steps: int, repeats: int) -> dict[str, object]:
     methods = {
         "exochain simulate": lambda: exo_single(case, q0, v0, steps),
         "exochain simulate, energy=True": lambda: exo_single(case, q0, v0, steps, energy=True),
+        "exochain fused path (compiled off)": lambda: exo_single(
+            case, q0, v0, steps, integrator=FUSED
+        ),
         "exochain general loop (before)": lambda: exo_general(case, q0, v0, steps),
         "MuJoCo mj_step loop": lambda: mj_loop(model, data, q0, v0, steps),
         "MuJoCo rollout": lambda: rollout(initial),
         "MuJoCo rollout, output reused": lambda: rollout(initial, preallocated=True),
     }
     times = _timing.interleaved(methods, repeats=repeats)
-    fast = exo_single(case, q0, v0, steps)
+    compiled = exo_single(case, q0, v0, steps)
+    fast = exo_single(case, q0, v0, steps, integrator=FUSED)
     general = exo_general(case, q0, v0, steps)
     Q, V = mj_loop(model, data, q0, v0, steps)
     rollout(initial)
     rollout.close()
     agreement = {
-        "exochain vs mj_step loop, max |q| diff": float(np.abs(fast.q - Q).max()),
-        "exochain vs mj_step loop, max |v| diff": float(np.abs(fast.v - V).max()),
+        "path": compiled.meta["path"],
+        "exochain vs mj_step loop, max |q| diff": float(np.abs(compiled.q - Q).max()),
+        "exochain vs mj_step loop, max |v| diff": float(np.abs(compiled.v - V).max()),
+        "compiled vs general loop, max |q| diff": float(np.abs(compiled.q - general.q).max()),
         "rollout vs mj_step loop, max |q| diff": float(np.abs(rollout.qpos()[0] - Q[1:]).max()),
         "fast path == general loop (bitwise)": bool(
             np.array_equal(fast.q, general.q)
@@ -154,7 +192,14 @@ def single(name: str, *, steps: int, repeats: int) -> dict[str, object]:
         "steps": steps,
     }
     rows = {k: _timing.summary(t, per=steps, scale=1e6) for k, t in times.items()}
-    return {"model": name, "unit": "us/step", "rows": rows, "agreement": agreement}
+    costs = first_call(lambda: exo_single(case, q0, v0, steps))
+    return {
+        "model": name,
+        "unit": "us/step",
+        "rows": rows,
+        "agreement": agreement,
+        "compile": costs,
+    }
 
 
 def batch(name: str, *, members: int, steps: int, threads: int, repeats: int) -> dict[str, object]:
@@ -179,27 +224,34 @@ def batch(name: str, *, members: int, steps: int, threads: int, repeats: int) ->
 
     methods = {
         "exochain simulate_batch": lambda: exo_batch(case, q0s, v0s, steps, threads),
+        "exochain fused path (compiled off)": lambda: exo_batch(
+            case, q0s, v0s, steps, threads, integrator=FUSED
+        ),
         "exochain general loop (before)": lambda: exo_batch_general(case, q0s, v0s, steps, threads),
         "MuJoCo rollout": lambda: rollout(initial),
         "MuJoCo rollout, output reused": lambda: rollout(initial, preallocated=True),
         "pin.abaInParallel alone": aba_only,
     }
     times = _timing.interleaved(methods, repeats=repeats)
-    fast = exo_batch(case, q0s, v0s, steps, threads)
+    compiled = exo_batch(case, q0s, v0s, steps, threads)
+    fast = exo_batch(case, q0s, v0s, steps, threads, integrator=FUSED)
     general = exo_batch_general(case, q0s, v0s, steps, threads)
     rollout(initial)
     picked = [0, members // 2, members - 1]
     single_diff = max(
-        float(np.abs(exo_single(case, q0s[b], v0s[b], steps).q - fast.q[b]).max()) for b in picked
+        float(np.abs(exo_single(case, q0s[b], v0s[b], steps).q - compiled.q[b]).max())
+        for b in picked
     )
     agreement = {
         "exochain batch vs rollout, max |q| diff": float(
-            np.abs(fast.q[:, 1:] - rollout.qpos()).max()
+            np.abs(compiled.q[:, 1:] - rollout.qpos()).max()
         ),
         "exochain batch vs rollout, max |v| diff": float(
-            np.abs(fast.v[:, 1:] - rollout.qvel()).max()
+            np.abs(compiled.v[:, 1:] - rollout.qvel()).max()
         ),
         "batch members vs single runs, max |q| diff": single_diff,
+        "path": compiled.meta["path"],
+        "compiled vs general loop, max |q| diff": float(np.abs(compiled.q - general.q).max()),
         "fast path == general loop (bitwise)": bool(
             np.array_equal(fast.q, general.q) and np.array_equal(fast.tau, general.tau)
         ),

@@ -23,8 +23,8 @@ from benchmarks import _engines, _machine, _paper_way, _profile  # noqa: E402
 
 MODELS = ("model1", "model2")
 TARGETS = {
-    "batch": "exochain batch >= 5x faster per trajectory-step than MuJoCo rollout",
-    "single": "exochain single-trajectory step <= 2x MuJoCo's mj_step Python loop",
+    "batch": "exochain batch >= 20x (model 1; 10x others) faster per trajectory-step than rollout",
+    "single": "exochain single trajectory >= 5x faster than MuJoCo rollout",
     "paper": "exochain faster than sympy + scipy at equal accuracy",
 }
 
@@ -39,11 +39,13 @@ def targets(results: dict[str, list[dict]]) -> list[dict[str, object]]:
         rows = entry["rows"]
         mujoco = min(rows[k]["median"] for k in rows if k.startswith("MuJoCo rollout"))
         ratio = mujoco / rows["exochain simulate_batch"]["median"]
-        found.append(_target("batch", entry["model"], ratio, ratio >= 5.0, "MuJoCo / exochain"))
+        goal = 20.0 if entry["model"] == "model1" else 10.0
+        found.append(_target("batch", entry["model"], ratio, ratio >= goal, "MuJoCo / exochain"))
     for entry in results["single"]:
         rows = entry["rows"]
-        ratio = rows["exochain simulate"]["median"] / rows["MuJoCo mj_step loop"]["median"]
-        found.append(_target("single", entry["model"], ratio, ratio <= 2.0, "exochain / MuJoCo"))
+        mujoco = min(rows[k]["median"] for k in rows if k.startswith("MuJoCo rollout"))
+        ratio = mujoco / rows["exochain simulate"]["median"]
+        found.append(_target("single", entry["model"], ratio, ratio >= 5.0, "MuJoCo / exochain"))
     for entry in results["paper"]:
         rows = entry["rows"]
         scipy_rows = [v["median"] for k, v in rows.items() if k.startswith("sympy")]
@@ -97,6 +99,10 @@ def markdown(report: dict) -> str:
             for what, value in entry["agreement"].items():
                 shown = f"{value:.2e}" if isinstance(value, float) else str(value)
                 lines.append(f"| {kind}: {what} | {entry['model']} | {shown} |")
+    lines += ["", "| compiled path: first call (s) | model | value |", "|---|---|---|"]
+    for entry in report["results"]["single"]:
+        for what, value in entry.get("compile", {}).items():
+            lines.append(f"| {what} | {entry['model']} | {value:.3g} |")
     lines += ["", "| step breakdown (us/step) | model | before | after |", "|---|---|---|---|"]
     for entry in report["results"]["profile"]:
         before, after = list(entry["before"].items()), list(entry["after"].items())

@@ -63,7 +63,7 @@ static long member(long steps, long every, double dt, const double *q0, const do
     long next = 0, i, k;
     (void)P; (void)s; (void)r; (void)ra;
     for (k = 0; k < N; k++) { q[k] = q0[k]; v[k] = v0[k]; }
-    for (i = 0; i < steps; i++) {
+    for (i = 0; i <= steps; i++) { /* i == steps: the final state's record only */
         int rest = 0;
 #if NS > 0
         rates(v, r);
@@ -87,6 +87,7 @@ static long member(long steps, long every, double dt, const double *q0, const do
             Q += N; V += N; TAU += N;
             next += every;
         }
+        if (i == steps) break;
         int bad = 0;
         for (k = 0; k < N; k++) {
             v[k] = v[k] + dt * a[k];
@@ -96,7 +97,7 @@ static long member(long steps, long every, double dt, const double *q0, const do
         if (bad) break;
     }
     for (k = 0; k < N; k++) { qf[k] = q[k]; vf[k] = v[k]; }
-    return i < steps ? i : -1;
+    return i < steps ? i : -1;  /* the first bad step, or -1 */
 }
 
 const char *exochain_key(void) { return KEY; }
@@ -132,7 +133,7 @@ def run_source(
     *,
     n: int,
     forces: tuple[Graph, Sequence[Sym]],
-    aba: tuple[Graph, Sequence[Sym]],
+    aba: list[str],
     rates: tuple[Graph, Sequence[Sym]],
     gains: Sequence[int],
 ) -> str:
@@ -142,7 +143,7 @@ def run_source(
         n: Coordinates.
         forces: The graph of ``tau`` (inputs ``q[k]``, ``v[k]``, ``s[j]``, ``P[m]``) and
             ``tau``.
-        aba: The graph of the accelerations (inputs ``q[k]``, ``v[k]``, ``tau[k]``) and them.
+        aba: The C lines of the accelerations ``a[k]`` (inputs ``q[k]``, ``v[k]``, ``tau[k]``).
         rates: The graph of the hard relays' rates (inputs ``x[k]``) and them.
         gains: The parameter index of each hard relay slot's gain.
     """
@@ -158,7 +159,7 @@ def run_source(
         ),
         _function(
             "aba(const double *q, const double *v, const double *tau, double *a)",
-            straight_line(aba[0], aba[1], [f"a[{k}]" for k in range(n)]),
+            aba,
         ),
         _function(
             "rates(const double *x, double *r)",

@@ -42,16 +42,46 @@ class ForceTrace:
     Attributes:
         graph: The graph of ``tau``.
         tau: The joint-space force, one symbol per coordinate.
-        table: (B, P) the parameter values of each member.
+        sources: Where each parameter ``P[m]`` comes from: (law index, attribute, column).
         slots: The hard relays' driven coordinates, in the order of ``s``.
         rates: The graph of the slots' rates (inputs ``x[k]``).
     """
 
     graph: Graph
     tau: list[Sym]
-    table: np.ndarray
+    sources: list[tuple[int, str, int]]
     slots: list[RelaySlot]
     rates: Graph
+
+    def table(self, found: list[object], batch: int) -> np.ndarray:
+        """Return the (B, P) parameters of the laws ``found`` (of a system of this structure)."""
+        table = np.empty((batch, len(self.sources)))
+        for m, (law, attribute, column) in enumerate(self.sources):
+            values = getattr(found[law], attribute)
+            table[:, m] = values[:, column] if values.ndim == 2 else values[column]
+        return table
+
+
+def signature(system: System, found: list[object]) -> tuple:
+    """Return what the traced force depends on: the structure, not the parameter values.
+
+    Two systems of one signature share a `ForceTrace` (and a compiled object).
+    """
+    parts: list[object] = [None if system.T is None else system.T.tobytes()]
+    for force, law in zip(system.forces, found, strict=True):
+        arrays = {k: v for k, v in vars(law).items() if isinstance(v, np.ndarray)}
+        support = tuple(
+            (k, np.any(v != 0.0, axis=0).tobytes() if v.ndim == 2 else v.tobytes())
+            for k, v in sorted(arrays.items())
+            if k not in ("stiffness", "damping") or v.ndim == 2
+        )
+        masks = [
+            np.asarray(getattr(law, k)) != 0.0 for k in ("stiffness", "damping") if hasattr(law, k)
+        ]
+        pairs = tuple(m.tobytes() for m in masks if m.ndim == 1)
+        extra = (getattr(law, "smoothing", None), getattr(law, "eps", None))
+        parts.append((force.coords, type(law).__name__, support, pairs, extra))
+    return tuple(parts)
 
 
 def laws(system: System) -> list[object] | None:
@@ -72,6 +102,8 @@ class _Tracer:
         n = system.chain.nv
         self.n = n
         self.columns: list[np.ndarray] = []
+        self.sources: list[tuple[int, str, int]] = []
+        self.law = 0  # the index of the law being traced
         self.slots: list[RelaySlot] = []
         self.q = [self.g.input(f"q[{k}]") for k in range(n)]
         self.v = [self.g.input(f"v[{k}]") for k in range(n)]
@@ -87,12 +119,14 @@ class _Tracer:
         g = x[0].graph
         return [total((float(T[i, j]) * x[j] for j in range(self.n)), g) for i in range(self.n)]
 
-    def param(self, column: np.ndarray) -> Sym:
-        """The symbol of a (B,) parameter column, a constant 0 if it is zero for every member."""
-        column = np.asarray(column, dtype=float)
+    def param(self, law: object, attribute: str, k: int) -> Sym:
+        """The symbol of parameter column ``k`` of a law, a constant 0 if it is zero for all."""
+        values = np.asarray(getattr(law, attribute), dtype=float)
+        column = values[:, k] if values.ndim == 2 else values[k : k + 1]
         if not np.any(column):
             return self.g.const(0.0)
         self.columns.append(column)
+        self.sources.append((self.law, attribute, k))
         return self.g.input(f"P[{len(self.columns) - 1}]")
 
     def term(self, law: object, coords: str) -> list[Sym]:
@@ -100,12 +134,12 @@ class _Tracer:
         q, v, x = self.own[coords]
         zero = self.g.const(0.0)
         if isinstance(law, LinearDamping):
-            return [-(self.param(law.coefficients[:, k]) * v[k]) for k in range(self.n)]
+            return [-(self.param(law, "coefficients", k) * v[k]) for k in range(self.n)]
         if isinstance(law, LinearSpring):
             out = []
             for k in range(self.n):
-                c = self.param(law.stiffness[:, k])
-                rest = self.param(law.rest[:, k]) if not c.is_zero() else zero
+                c = self.param(law, "stiffness", k)
+                rest = self.param(law, "rest", k) if not c.is_zero() else zero
                 out.append(-(c * (q[k] - rest)))
             return out
         if isinstance(law, RelayLaw):
@@ -114,13 +148,13 @@ class _Tracer:
         out = [zero] * self.n
         for k in range(len(law.first)):
             h, e = int(law.first[k]), int(law.second[k])
-            c, d = self.param(law.stiffness[k : k + 1]), self.param(law.damping[k : k + 1])
+            c, d = self.param(law, "stiffness", k), self.param(law, "damping", k)
             t = -(c * (q[e] - q[h])) - d * (v[e] - v[h])
             out[e], out[h] = out[e] + t, out[h] - t
         return out
 
     def _relay(self, law: RelayLaw, k: int, v: Sym, x: Sym) -> Sym:
-        gain = self.param(law.gains[:, k])
+        gain = self.param(law, "gains", k)
         if gain.is_zero():
             return gain
         if law.smoothing is None:
@@ -130,14 +164,13 @@ class _Tracer:
         return gain * (tanh(ratio) if law.smoothing == "tanh" else saturate(ratio))
 
 
-def trace_forces(system: System, batch: int) -> ForceTrace:
-    """Return the system's generalized force traced (every force has a law, see `laws`)."""
-    found = laws(system)
-    assert found is not None, "the system has a force without an elementwise or pairwise law"
+def trace_forces(system: System, found: list[object]) -> ForceTrace:
+    """Return the system's generalized force traced, ``found`` its forces' laws (`laws`)."""
     tracer = _Tracer(system)
     g, n = tracer.g, tracer.n
     sums = {"joint": [g.const(0.0)] * n, "paper": [g.const(0.0)] * n}
-    for force, law in zip(system.forces, found, strict=True):
+    for index, (force, law) in enumerate(zip(system.forces, found, strict=True)):
+        tracer.law = index
         sums[force.coords] = [
             a + b for a, b in zip(sums[force.coords], tracer.term(law, force.coords), strict=True)
         ]
@@ -147,6 +180,4 @@ def trace_forces(system: System, batch: int) -> ForceTrace:
         a + total((float(T[i, j]) * paper[i] for i in range(n)), g)
         for j, a in enumerate(sums["joint"])
     ]
-    columns = [np.broadcast_to(c, (batch,)) for c in tracer.columns]
-    table = np.column_stack(columns) if columns else np.zeros((batch, 0))
-    return ForceTrace(g, tau, np.ascontiguousarray(table), tracer.slots, tracer.rates)
+    return ForceTrace(g, tau, tracer.sources, tracer.slots, tracer.rates)

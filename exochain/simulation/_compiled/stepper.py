@@ -23,13 +23,16 @@ from exochain.chain import Chain
 from exochain.errors import SimulationDiverged
 from exochain.simulation._compiled import build, codegen
 from exochain.simulation._compiled.aba import joint_axes, trace_aba
-from exochain.simulation._compiled.laws import laws, trace_forces
+from exochain.simulation._compiled.laws import ForceTrace, laws, signature, trace_forces
 from exochain.simulation._compiled.tracer import Graph
 from exochain.simulation.guard import Guard
 from exochain.simulation.system import ParallelAba, SingleAba, System
 
 _KEY_LINE = '#define KEY "{key}"'
-_ABA_LINES: weakref.WeakKeyDictionary[Chain, tuple[Graph, list]] = weakref.WeakKeyDictionary()
+_ABA: weakref.WeakKeyDictionary[Chain, tuple[Graph, list]] = weakref.WeakKeyDictionary()
+_ABA_LINES: weakref.WeakKeyDictionary[Chain, list[str]] = weakref.WeakKeyDictionary()
+# Per chain: force signature -> (trace, source, function); a repeated run only builds its table.
+_RUNS: weakref.WeakKeyDictionary[Chain, dict[tuple, tuple]] = weakref.WeakKeyDictionary()
 
 
 def supports(system: System) -> bool:
@@ -45,12 +48,22 @@ def supports(system: System) -> bool:
 
 def traced_aba(chain: Chain) -> tuple[Graph, list]:
     """Return the chain's ABA traced on inputs ``q[k]``, ``v[k]``, ``tau[k]`` (cached)."""
-    found = _ABA_LINES.get(chain)
+    found = _ABA.get(chain)
     if found is None:
         g = Graph()
         n = chain.nv
         q, v, tau = ([g.input(f"{name}[{k}]") for k in range(n)] for name in ("q", "v", "tau"))
         found = (g, trace_aba(chain.model, q, v, tau, g))
+        _ABA[chain] = found
+    return found
+
+
+def aba_lines(chain: Chain) -> list[str]:
+    """Return the C lines of the chain's traced ABA (cached: the per-run cost stays small)."""
+    found = _ABA_LINES.get(chain)
+    if found is None:
+        g, a = traced_aba(chain)
+        found = codegen.straight_line(g, a, [f"a[{k}]" for k in range(chain.nv)])
         _ABA_LINES[chain] = found
     return found
 
@@ -130,16 +143,25 @@ def compiled_stepper(system: System) -> CompiledStepper | None:
     if build.compiler() is None:
         return None
     batch = system.aba.out.shape[1] if isinstance(system.aba, ParallelAba) else 1
-    forces = trace_forces(system, batch)
-    aba = traced_aba(system.chain)
-    body = codegen.run_source(
-        n=system.chain.nv,
+    found = laws(system)
+    assert found is not None
+    runs = _RUNS.setdefault(system.chain, {})
+    key = signature(system, found)
+    if key not in runs:
+        forces = trace_forces(system, found)
+        body = _body(system.chain, forces)
+        runs[key] = (forces, body, build.load(body, _KEY_LINE))
+    forces, body, function = runs[key]
+    if function is None:
+        return None
+    return CompiledStepper(system, function, body, forces.table(found, batch))
+
+
+def _body(chain: Chain, forces: ForceTrace) -> str:
+    return codegen.run_source(
+        n=chain.nv,
         forces=(forces.graph, forces.tau),
-        aba=aba,
+        aba=aba_lines(chain),
         rates=(forces.rates, [slot.rate for slot in forces.slots]),
         gains=[slot.gain for slot in forces.slots],
     )
-    function = build.load(body, _KEY_LINE)
-    if function is None:
-        return None
-    return CompiledStepper(system, function, body, forces.table)

@@ -40,23 +40,27 @@ class SemiImplicitEuler(FixedStep):
         v_next = v + dt * a
         return integrate_positions(system, q, dt * v_next), v_next, tau
 
-    def steps(self, run: Run, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, str]:
-        """Run the compiled or the fused path where the system supports it, else the loop."""
-        records = run.records
+    def run(self, run: Run, q: np.ndarray, v: np.ndarray) -> str:
+        """Run the compiled path where it can (it records the final state too), else `steps`."""
         stepper = self._compiled(run.system)
-        if stepper is not None:
-            options = run.options
-            q, v, dead_from = stepper.run(
-                q,
-                v,
-                dt=options.dt,
-                steps=options.steps,
-                record_every=options.record_every,
-                guard=run.guard,
-                out=(records.q, records.v, records.tau),
-            )
-            records.diverged_from[:] = dead_from
-            return q, v, "compiled"
+        if stepper is None:
+            return super().run(run, q, v)
+        options, records = run.options, run.records
+        _, _, dead_from = stepper.run(
+            q,
+            v,
+            dt=options.dt,
+            steps=options.steps,
+            record_every=options.record_every,
+            guard=run.guard,
+            out=(records.q, records.v, records.tau),
+        )
+        records.diverged_from[:] = dead_from
+        return "compiled"
+
+    def steps(self, run: Run, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, str]:
+        """Run the fused fast path where the system supports it, else the general loop."""
+        records = run.records
         if not (self.fused and supports(run.system)):
             return super().steps(run, q, v)
         q, v, dead_from = FastStepper(run.system, run.options.dt).run(
