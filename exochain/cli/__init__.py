@@ -3,15 +3,20 @@
 Each subcommand is a module of `exochain.cli.commands` (its parser options and its handler);
 `exochain.cli.commands.COMMANDS` lists them once, in the order ``exochain --help`` shows.
 `main` imports them itself, inside its error handling, so that Ctrl-C while the heavy
-libraries load ends with one line and exit code 130, never a traceback.
+libraries load ends with one line and exit code 130, never a traceback; its own SIGINT handler
+remembers a Ctrl-C that a library swallows while it loads (trimesh, which
+``pinocchio.visualize`` imports, catches ``BaseException`` around its imports).
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
+import threading
 from collections.abc import Callable, Sequence
+from types import FrameType
 from typing import TYPE_CHECKING, NoReturn
 
 from exochain._version import __version__
@@ -46,11 +51,27 @@ def parser(commands: Sequence[Command]) -> argparse.ArgumentParser:
     return main_parser
 
 
+class _Interrupts:
+    """A SIGINT handler that raises KeyboardInterrupt and remembers that it did."""
+
+    def __init__(self) -> None:
+        self.count = 0
+
+    def __call__(self, signum: int, frame: FrameType | None) -> None:
+        self.count += 1
+        raise KeyboardInterrupt
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit code (0 on success, 1 on a handled error)."""
+    interrupts = _Interrupts()
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGINT, interrupts) if main_thread else None
     try:
         from exochain.cli.commands import COMMANDS
 
+        if interrupts.count:  # swallowed by a library while it loaded
+            raise KeyboardInterrupt
         args = parser(COMMANDS).parse_args(argv)
         handle: Callable[[argparse.Namespace], int] = args.handle
         return handle(args)
@@ -65,6 +86,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         # point stdout at devnull so that the interpreter's last flush does not fail again.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 141
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGINT, previous)
 
 
 if __name__ == "__main__":

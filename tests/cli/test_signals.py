@@ -40,10 +40,10 @@ def test_a_reader_that_goes_away_ends_quietly() -> None:
     assert process.returncode == 141
 
 
-@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("seed", range(6))
 def test_ctrl_c_while_starting_is_one_line(seed: int, tmp_path: Path) -> None:
-    """SIGINT at a random moment of the start (imports) or of the work: no traceback."""
-    delay = random.Random(seed).uniform(0.05, 1.5)
+    """SIGINT at a random moment of the start (imports) or of the work: stopped, one line."""
+    delay = random.Random(seed).uniform(0.05, 1.0)
     process = _exochain(
         "reproduce",
         "--only",
@@ -59,7 +59,8 @@ def test_ctrl_c_while_starting_is_one_line(seed: int, tmp_path: Path) -> None:
     _, err = process.communicate(timeout=60)
     assert "Traceback" not in err, f"delay {delay:.2f} s:\n{err}"
     # Before Python's own handler is in place SIGINT ends the process; after, exochain does.
-    assert process.returncode in (130, -signal.SIGINT, 0), (process.returncode, err)
+    # It is never lost: the run takes longer than the latest signal.
+    assert process.returncode in (130, -signal.SIGINT), (delay, process.returncode, err)
     if process.returncode == 130:
         assert err.strip().splitlines()[-1] == "exochain: interrupted"
     leftovers = [p.name for p in (tmp_path / "out").glob("*") if ".part" in p.name]
