@@ -31,6 +31,7 @@ import pinocchio as pin
 from exochain.chain import Chain
 from exochain.errors import ModelError, ParameterError
 from exochain.models import _resources, _xacro
+from exochain.models._urdf_values import check_values
 from exochain.models.loading import build_chain, check_parameters, urdf_text
 from exochain.models.reduction import (
     check_joint_names,
@@ -74,6 +75,7 @@ def mount(
     g: float = 9.81,
     package_dirs: tuple[str | Path, ...] = (),
     urdf_args: Mapping[str, object] | None = None,
+    trusted: bool = False,
     **base_params: float,
 ) -> Chain:
     """Mount a limb model on an exochain base, keeping ``keep`` and locking its other joints.
@@ -93,6 +95,8 @@ def mount(
         g: Gravitational acceleration, m/s^2, along world ``-z``.
         package_dirs: Extra folders for ``package://`` URIs.
         urdf_args: xacro arguments of a ``.urdf.xacro`` source.
+        trusted: Run a xacro source's code unchecked and let its meshes name any file (see
+            `exochain.models.loading.load_model`).
         **base_params: The base's parameters: ``m0`` (the hip's own mass, kg, default 0: the
             locked body is the base), ``c_x`` and ``k0`` (slider), ``J``, ``carriage_mass``,
             ``c_x c_y c_phi k_x k_y k_phi`` (planar), ``hip_width`` (its drawing only).
@@ -104,14 +108,17 @@ def mount(
     Raises:
         ParameterError: A joint in ``keep`` or ``posture`` the URDF does not have (the message
             lists those it has), an unknown base, axis, limits option or base parameter.
-        ModelError: An unreadable source, clashing link names, a non-physical inertia.
+        ModelError: An unreadable source, clashing link names, a non-physical inertia, a
+            malformed number, an expression or file the safe mode refuses.
     """
     base = _choice("base", base, BASES)
     up = _choice("up", up, UP_AXES)
     limits = _choice("limits", limits, LIMITS)
     _check_base_params(base, base_params)
-    text, label, _ = urdf_text(source, dict(urdf_args or {}))
+    source_text = urdf_text(source, dict(urdf_args or {}), trusted=trusted)
+    text, label = source_text.text, source_text.label
     limb = parse_urdf(text, label)
+    check_values(limb, label)  # before Pinocchio reads it to turn it upright
     robot = limb.get("name", "limb")
     joints = movable_joints(text)
     keep = check_joint_names("keep", keep, joints, robot)
@@ -135,7 +142,15 @@ def mount(
     merged = _merge(ET.fromstring(_xacro.render(mount_xacro, args)), limb, f"{robot}_{base}")
     declared = _xacro.declared_args(mount_xacro)
     params = {k: v for k, v in declared.items() if k in BASE_PARAMS[base]} | _as_text(args)
-    full = build_chain(merged, source=label, params=params, g=g, package_dirs=package_dirs)
+    full = build_chain(
+        merged,
+        source=label,
+        params=params,
+        g=g,
+        package_dirs=package_dirs,
+        folder=source_text.folder,
+        trusted=trusted,
+    )
     return reduce_chain(full, (*BASE_JOINTS[base], *keep), posture=posture)
 
 

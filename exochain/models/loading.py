@@ -3,15 +3,17 @@
 from __future__ import annotations
 
 import math
-import xml.etree.ElementTree as ET
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
 from exochain.chain import Chain
 from exochain.errors import ModelError, ParameterError
-from exochain.models import _resources, _xacro
+from exochain.models import _meshes, _resources, _xacro
+from exochain.models._urdf_values import check_values
+from exochain.models._xml import check_file, parse_urdf_root
 from exochain.models.extensions import parse_extensions
 
 # Arguments of the builtin models that must be positive, or non-negative, numbers.
@@ -50,11 +52,21 @@ _FRACTIONS = (
 _CHOICES = {"link_damping": ("absolute", "relative"), "attach": ("joints", "rigid")}
 
 
+class ModelText(NamedTuple):
+    """A model source as URDF text, with what loading it needs besides."""
+
+    text: str
+    label: str
+    params: dict[str, str]
+    folder: Path | None  # the model file's folder (meshes and includes); None for a string
+
+
 def load_model(
     source: str | Path,
     *,
     g: float = 9.81,
     package_dirs: tuple[str | Path, ...] = (),
+    trusted: bool = False,
     **params: object,
 ) -> Chain:
     """Load a kinematic chain.
@@ -65,6 +77,10 @@ def load_model(
         g: Gravitational acceleration, m/s^2, along world ``-z``.
         package_dirs: Extra folders for ``package://`` URIs (exochain's and example-robot-data's
             are always searched).
+        trusted: Run a xacro source's code unchecked and let its includes and meshes name any
+            file. Without it (the default) xacro sources must pass the safe mode, includes come
+            from the model's folder or exochain's ``urdf/``, ``package://`` meshes from inside
+            their package, other meshes from inside the model's folder (see the README).
         **params: Values of the model file's xacro arguments, by the paper's symbols for the
             builtin models (``m0 m1 m2 l1 l2 J c_x c_y c_phi k0 k1 k2 k_x k_y k_phi``, segment
             options ``com1 com2 gyr1 gyr2 gyr_long``, ``link_damping="absolute"|"relative"``;
@@ -76,13 +92,22 @@ def load_model(
         The `Chain`.
 
     Raises:
-        ModelError: A missing file, malformed XML, an unknown builtin name, a non-physical value.
+        ModelError: A missing file, malformed XML, an unknown builtin name, a non-physical value,
+            a malformed number, a DOCTYPE, an expression or file the safe mode refuses.
         ParameterError: A parameter the model file does not declare, or a bad value.
     """
     if not (isinstance(g, int | float) and math.isfinite(g) and g >= 0):
         raise ParameterError(f"g={g!r}: accepted: a finite number >= 0 (m/s^2)")
-    text, label, used = urdf_text(source, params)
-    return build_chain(text, source=label, params=used, g=g, package_dirs=package_dirs)
+    text = urdf_text(source, params, trusted=trusted)
+    return build_chain(
+        text.text,
+        source=text.label,
+        params=text.params,
+        g=g,
+        package_dirs=package_dirs,
+        folder=text.folder,
+        trusted=trusted,
+    )
 
 
 def builtin_path(name: str) -> Path:
@@ -95,28 +120,34 @@ def builtin_path(name: str) -> Path:
     return _resources.urdf_dir() / f"{name}.urdf.xacro"
 
 
-def urdf_text(source: str | Path, params: dict[str, object]) -> tuple[str, str, dict[str, str]]:
-    """Return a model source's URDF text, its label and its parameters with their defaults."""
+def urdf_text(source: str | Path, params: dict[str, object], *, trusted: bool = False) -> ModelText:
+    """Return a model source as `ModelText` (a xacro source rendered, untrusted in safe mode).
+
+    The parameters come with the defaults of those not given; the folder is the model file's.
+    """
     if isinstance(source, str) and source.lstrip().startswith("<"):
         _no_params(params, "a URDF string")
-        return source, "<string>", {}
+        return ModelText(source, "<string>", {}, None)
     if isinstance(source, str) and source in _resources.BUILTIN_MODELS:
         check_parameters(params)
         path = builtin_path(source)
-        return _render(path, params), source, _with_defaults(path, params)
+        text = _xacro.render(path, params, trusted=trusted)
+        return ModelText(text, source, _with_defaults(path, params), path.parent)
     path = Path(source)
-    if not path.is_file():
+    if not path.exists():
         if isinstance(source, str) and "/" not in source and "." not in source:
             builtin_path(source)  # raises: an unknown builtin name
         raise ModelError(f"model file {str(path)!r} not found")
+    check_file(path, "model file")
     if path.name.endswith(".xacro"):
-        return _render(path, params), str(path), _with_defaults(path, params)
+        text = _xacro.render(path, params, trusted=trusted)
+        return ModelText(text, str(path), _with_defaults(path, params), path.parent)
     _no_params(params, f"{path.name} (a plain URDF; use a .urdf.xacro for parameters)")
-    return path.read_text(encoding="utf-8"), str(path), {}
-
-
-def _render(path: Path, params: dict[str, object]) -> str:
-    return _xacro.render(path, params)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ModelError(f"cannot read {str(path)!r}: {exc}") from None
+    return ModelText(text, str(path), {}, path.parent)
 
 
 def _with_defaults(path: Path, params: dict[str, object]) -> dict[str, str]:
@@ -169,23 +200,29 @@ def build_chain(
     params: dict[str, str] | None = None,
     g: float = 9.81,
     package_dirs: tuple[str | Path, ...] = (),
+    folder: Path | None = None,
+    trusted: bool = False,
 ) -> Chain:
-    """Build a `Chain` from URDF text (see `load_model`)."""
-    try:
-        root = ET.fromstring(urdf)
-    except ET.ParseError as exc:
-        raise ModelError(f"malformed URDF XML in {source}: {exc}") from None
-    if root.tag != "robot":
-        raise ModelError(f"{source}: root element is <{root.tag}>; accepted: <robot>")
+    """Build a `Chain` from URDF text (see `load_model`).
+
+    Every number is checked first (`exochain.models._urdf_values`) and every mesh file
+    (`exochain.models._meshes`: inside its package or ``folder``, the model file's folder,
+    unless ``trusted``); Pinocchio gets the checked mesh paths.
+    """
+    root = parse_urdf_root(urdf, source)
+    check_values(root, source)
+    dirs = _resources.package_dirs(package_dirs)
+    meshes = _meshes.resolve(root, label=source, folder=folder, package_dirs=dirs, trusted=trusted)
     try:
         model = pin.buildModelFromXML(urdf)
     except (RuntimeError, ValueError) as exc:
         raise ModelError(f"Pinocchio cannot read {source}: {_first_line(exc)}") from None
     model.gravity = pin.Motion(np.array([0.0, 0.0, -g]), np.zeros(3))
     _check_inertias(model, source)
+    geometry = _meshes.with_paths(root, meshes) if meshes else urdf
     try:
         visual = pin.buildGeomFromUrdfString(
-            model, urdf, pin.GeometryType.VISUAL, package_dirs=_resources.package_dirs(package_dirs)
+            model, geometry, pin.GeometryType.VISUAL, package_dirs=dirs
         )
     except (RuntimeError, ValueError) as exc:
         raise ModelError(
@@ -206,6 +243,11 @@ def build_chain(
 
 def _check_inertias(model: pin.Model, source: str) -> None:
     for joint in range(1, model.njoints):
+        if sum(model.inertias[k].mass for k in model.subtrees[joint]) <= 0:
+            raise ModelError(
+                f"{source}: joint {model.names[joint]!r} moves no mass (every link it moves has "
+                "mass 0); accepted: a positive mass on a link the joint moves"
+            )
         inertia = model.inertias[joint]
         body = model.names[joint]
         if not (inertia.mass >= 0 and np.isfinite(inertia.mass)):

@@ -20,6 +20,7 @@ import pinocchio as pin
 
 from exochain.chain import Chain
 from exochain.errors import ModelError, ParameterError
+from exochain.models._xml import parse_urdf_root
 from exochain.models.extensions import parse_extensions
 
 _MOVABLE = ("revolute", "continuous", "prismatic", "floating", "planar")
@@ -173,16 +174,10 @@ def parse_urdf(urdf: str, label: str) -> ET.Element:
     """Parse a URDF document; return its ``<robot>`` element.
 
     Raises:
-        ModelError: Malformed XML, or a root element other than ``<robot>`` (``label`` names
-            the document in the message).
+        ModelError: Malformed XML, a DOCTYPE declaration, or a root element other than
+            ``<robot>`` (``label`` names the document in the message).
     """
-    try:
-        root = ET.fromstring(urdf)
-    except ET.ParseError as exc:
-        raise ModelError(f"malformed URDF XML in {label}: {exc}") from None
-    if root.tag != "robot":
-        raise ModelError(f"{label}: root element is <{root.tag}>; accepted: <robot>")
-    return root
+    return parse_urdf_root(urdf, label)
 
 
 def _floats(text: str | None, default: tuple[float, float, float]) -> np.ndarray:

@@ -148,7 +148,7 @@ def test_a_non_physical_inertia_is_refused() -> None:
     negative = HUMAN.read_text(encoding="utf-8").replace(
         '<mass value="9.22" />', '<mass value="-9.22" />', 1
     )
-    with pytest.raises(ModelError, match=r"mass -9\.22"):
+    with pytest.raises(ModelError, match=r"<mass value='-9\.22'>: accepted: a finite decimal"):
         mount(negative, LEGS)
 
 

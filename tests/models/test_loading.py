@@ -132,7 +132,7 @@ def test_non_physical_inertia_is_refused() -> None:
         'ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"',
         'ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.5"',
     )
-    with pytest.raises(ModelError, match=r"joint .pivot. has a non-physical inertia"):
+    with pytest.raises(ModelError, match=r"link .bob. has a non-physical inertia"):
         load_model(bad)
 
 
@@ -157,6 +157,8 @@ def test_missing_mesh_names_the_file() -> None:
         '<link name="bob"><visual><geometry><mesh filename="/nonexistent/leg.stl"/></geometry>'
         "</visual>",
     )
+    with pytest.raises(ModelError, match=r"mesh '/nonexistent/leg\.stl' names a local file"):
+        load_model(bad)  # a URDF string has no folder: no local mesh without trusted=True
     with pytest.raises(ModelError, match=r"Could not load resource /nonexistent/leg\.stl") as info:
-        load_model(bad)
+        load_model(bad, trusted=True)
     assert "\n" not in str(info.value)

@@ -1,0 +1,87 @@
+"""Malformed numbers in a URDF are errors, never Pinocchio's silent zeros."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import pinocchio as pin
+import pytest
+
+from exochain import ModelError, load_model
+from exochain.models.limbs import mount
+from tests.hostile.payloads import BILLION_LAUGHS, urdf
+
+MALFORMED = {
+    "mass nan": ({"mass": "nan"}, "<mass value='nan'>: accepted: a finite decimal number >= 0"),
+    "mass inf": ({"mass": "inf"}, "<mass value='inf'>"),
+    "mass overflows": ({"mass": "1e400"}, "<mass value='1e400'>"),
+    "mass hex": ({"mass": "0x10"}, "<mass value='0x10'>"),
+    "mass underscores": ({"mass": "1_0"}, "<mass value='1_0'>"),
+    "mass two numbers": ({"mass": "1 2"}, "<mass value='1 2'>"),
+    "mass negative": ({"mass": "-2"}, "<mass value='-2'>: accepted: a finite decimal number >= 0"),
+    "origin xyz nan": ({"xyz": "nan 0 0"}, "joint 'pivot' <origin xyz='nan 0 0'>: accepted: 3"),
+    "origin xyz two": ({"xyz": "0 0"}, "<origin xyz='0 0'>: accepted: 3 finite decimal numbers"),
+    "origin rpy inf": ({"rpy": "0 inf 0"}, "<origin rpy='0 inf 0'>"),
+    "inertia nan": ({"ixx": "nan"}, "link 'bob' <inertia ixx='nan'>"),
+    "inertia negative": ({"ixx": "-1"}, "non-physical inertia, principal moments [-1.0, 0.0"),
+    "inertia triangle": (
+        {"ixx": "0.1", "iyy": "0.1", "izz": "0.5"},
+        "principal moments [0.1, 0.1, 0.5]; accepted: each >= 0 and <= the sum of the others",
+    ),
+    "limit lower > upper": ({"lower": "2", "upper": "-2"}, "accepted: lower <= upper"),
+    "limit nan": ({"upper": "nan"}, "<limit upper='nan'>"),
+    "effort negative": ({"effort": "-1"}, "<limit effort='-1'>: accepted: a finite decimal"),
+    "zero axis": ({"axis": "0 0 0"}, "<axis xyz='0 0 0'>: accepted: a non-zero direction"),
+    "axis nan": ({"axis": "0 nan 1"}, "<axis xyz='0 nan 1'>"),
+    "no mass moved": ({"mass": "0"}, "joint 'pivot' moves no mass"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(MALFORMED))
+def test_malformed_numbers_are_refused(name: str) -> None:
+    values, fragment = MALFORMED[name]
+    with pytest.raises(ModelError) as info:
+        load_model(urdf(**values))
+    assert fragment in str(info.value)
+    assert "\n" not in str(info.value)
+
+
+def test_pinocchio_alone_turns_a_nan_mass_into_a_silent_zero() -> None:
+    """Why the check exists: urdfdom drops the inertial it cannot parse, Pinocchio goes on."""
+    model = pin.buildModelFromXML(urdf(mass="nan"))
+    assert model.inertias[model.getJointId("pivot")].mass == 0.0
+    model = pin.buildModelFromXML(urdf(lower="2", upper="-2"))
+    assert model.lowerPositionLimit[0] > model.upperPositionLimit[0]
+
+
+def test_physical_corner_cases_stay_legal() -> None:
+    load_model(urdf())  # a point mass: exactly zero inertia
+    chain = load_model("model3")  # massless carriages between the base joints
+    assert chain.model.inertias[chain.model.getJointId("base_x")].mass == 0.0
+    load_model(urdf(ixx="1", iyy="1", izz="2"))  # the triangle inequality holds with equality
+
+
+def test_an_entity_standing_for_a_mass_is_refused() -> None:
+    text = urdf(mass="&m;").replace(
+        '<?xml version="1.0"?>', '<?xml version="1.0"?>\n<!DOCTYPE robot [<!ENTITY m "nan">]>'
+    )
+    with pytest.raises(ModelError, match=r"<string>:2: a DOCTYPE/ENTITY declaration"):
+        load_model(text)
+
+
+def test_a_billion_laughs_is_refused_at_once(tmp_path: Path) -> None:
+    path = tmp_path / "laughs.urdf"
+    path.write_text(BILLION_LAUGHS, encoding="utf-8")
+    start = time.perf_counter()
+    for source in (BILLION_LAUGHS, path):
+        with pytest.raises(ModelError, match="DOCTYPE"):
+            load_model(source)
+    with pytest.raises(ModelError, match="DOCTYPE"):
+        mount(BILLION_LAUGHS, ["pivot"])
+    assert time.perf_counter() - start < 5
+
+
+def test_a_limb_is_checked_before_it_is_turned_upright() -> None:
+    with pytest.raises(ModelError, match=r"<string>: link 'bob' <mass value='nan'>"):
+        mount(urdf(mass="nan"), ["pivot"], base="fixed")
