@@ -1,4 +1,4 @@
-"""Option values shared by the subcommands: ``--set NAME=VALUE`` and ``NAME=NUMBER`` lists."""
+"""Options shared by the subcommands: ``--set NAME=VALUE``, ``NAME=NUMBER``, ``--trust-xacro``."""
 
 from __future__ import annotations
 
@@ -6,6 +6,11 @@ from collections.abc import Sequence
 from typing import Any
 
 from exochain.errors import ExochainError
+
+TRUST_HELP = (
+    "run the model file's xacro code unchecked and let its includes and meshes name any file "
+    "(only for files you trust: xacro expressions are Python)"
+)
 
 
 def parse_params(items: Sequence[str]) -> dict[str, Any]:

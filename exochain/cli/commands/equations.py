@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from exochain.cli.options import parse_params
+from exochain.cli.options import TRUST_HELP, parse_params
 from exochain.dynamics.closed_form import closed_form, describe, format_equations, require_exact
 from exochain.models.loading import load_model
 
@@ -14,18 +14,19 @@ DESCRIPTION: str | None = None
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
-    """Add the model, ``--coords``, ``--latex`` and ``--set``."""
+    """Add the model, ``--coords``, ``--latex``, ``--set`` and ``--trust-xacro``."""
     parser.add_argument("model", help="model1, model2, model3, or a .urdf/.urdf.xacro path")
     parser.add_argument("--coords", choices=("paper", "joint"), default="paper")
     parser.add_argument("--latex", action="store_true", help="print LaTeX (aligned)")
     parser.add_argument(
         "--set", action="append", default=[], metavar="NAME=VALUE", help="a model parameter"
     )
+    parser.add_argument("--trust-xacro", action="store_true", help=TRUST_HELP)
 
 
 def handle(args: argparse.Namespace) -> int:
     """Identify and print the equations; fail unless the identification is exact."""
-    chain = load_model(args.model, **parse_params(args.set))
+    chain = load_model(args.model, trusted=args.trust_xacro, **parse_params(args.set))
     form = closed_form(chain, coords=args.coords)
     print(f"# {chain.name}: equations of motion identified from Pinocchio")
     for line in describe(form).splitlines():

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from exochain.chain import Chain
-from exochain.cli.options import assignments, parse_params
+from exochain.cli.options import TRUST_HELP, assignments, parse_params
 from exochain.errors import ExochainError
 from exochain.forces import Force, Relay, exo_relay
 from exochain.models.limbs import mount
@@ -39,6 +39,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     source.add_argument(
         "--set", action="append", default=[], metavar="NAME=VALUE", help="a model/base parameter"
     )
+    source.add_argument("--trust-xacro", action="store_true", help=TRUST_HELP)
     sim = parser.add_argument_group("simulation")
     sim.add_argument("--relay", action="append", default=[], metavar="C=E", help="relay gains")
     sim.add_argument("--exo-relay", metavar="E|J=E,...", help="the exoskeleton's relay gains")
@@ -96,8 +97,9 @@ def _chain(args: argparse.Namespace) -> Chain:
             raise ExochainError("run --urdf: --keep JOINTS is required (comma-separated)")
         options = {"base": args.base, "up": args.up, "limits": args.limits}
         posture = assignments("--posture", args.posture)
-        return mount(args.urdf, keep, posture=posture, **options, **params)
-    chain = load_model(args.model, **params)
+        trusted = args.trust_xacro
+        return mount(args.urdf, keep, posture=posture, trusted=trusted, **options, **params)
+    chain = load_model(args.model, trusted=args.trust_xacro, **params)
     if keep:
         chain = reduce_chain(chain, keep, posture=assignments("--posture", args.posture))
     return chain
