@@ -18,7 +18,7 @@ from __future__ import annotations
 import os
 import subprocess
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -35,12 +35,15 @@ class Case:
         fragment: What the one-line error must say (the bad value, what is accepted).
         files: Files to write into ``{dir}`` first, by name (text or bytes).
         env: Extra environment variables.
+        prepare: Called with ``{dir}`` after the files are written, for what a text cannot be
+            (a fifo, a symlink, a sparse file).
     """
 
     argv: Sequence[str]
     fragment: str
     files: dict[str, str | bytes] = field(default_factory=dict)
     env: dict[str, str] = field(default_factory=dict)
+    prepare: Callable[[Path], None] | None = None
 
 
 def _snapshot(folder: Path) -> dict[str, int]:
@@ -59,6 +62,8 @@ def run_hostile(case: Case, tmp_path: Path, *, timeout: float = 120.0) -> str:
             path.write_bytes(content)
         else:
             path.write_text(content.replace("{dir}", str(scratch)), encoding="utf-8")
+    if case.prepare is not None:
+        case.prepare(scratch)
     before = {folder: _snapshot(folder) for folder in (scratch, cwd)}
     argv = [a.replace("{dir}", str(scratch)).replace("{out}", str(out)) for a in case.argv]
     env = {**os.environ, "PYTHONPATH": str(REPO), **case.env}

@@ -98,9 +98,9 @@ BILLION_LAUGHS = """<?xml version="1.0"?>
 
 URDF = """<?xml version="1.0"?>
 <robot name="evil">
-  <link name="world"/>
+  <link name="frame"/>
   <joint name="pivot" type="revolute">
-    <parent link="world"/><child link="bob"/>
+    <parent link="frame"/><child link="bob"/>
     <origin xyz="{xyz}" rpy="{rpy}"/>
     <axis xyz="{axis}"/>
     <limit lower="{lower}" upper="{upper}" effort="{effort}" velocity="100"/>
