@@ -14,11 +14,13 @@ refuses, with the file, the line and the expression:
 - declarations that would shadow xacro's global symbols, names computed by expressions
   (property names, ``xacro:element`` names, ``xacro:call`` targets, include filenames);
 - an include outside the allowed folders, globbed, inside a macro, or including itself;
-- a macro that calls itself, and documents that expand to more than `MAX_ELEMENTS` elements.
+- a macro that calls itself, and documents that expand to more than
+  `exochain.models._xacro_expansion.MAX_ELEMENTS` elements.
 """
 
 from __future__ import annotations
 
+import functools
 import itertools
 import re
 from collections.abc import Callable, Iterator, Mapping, Sequence
@@ -62,16 +64,21 @@ def check_document(path: Path, mappings: Mapping[str, str], roots: Sequence[Path
     """
     doc = Declarations(tuple(r.resolve() for r in roots), mappings)
     top = _collect(doc, path, str(path), stack=())
-    reserved = _expressions.reserved_names(set(xacro.create_global_symbols()))
+    reserved = _reserved()
     bad = sorted(doc.names & reserved)
     if bad:
         raise ModelError(
-            f"{path}: the property or macro parameter name {bad[0]!r} shadows one of xacro's "
+            f"{path}: the property, macro parameter or namespace {bad[0]!r} shadows one of xacro's "
             f"global symbols; accepted: other names ({TRUST_HINT})"
         )
     for file in doc.files.values():
         _check_texts(doc, file)
     Expansion(doc).check(top)
+
+
+@functools.cache
+def _reserved() -> frozenset[str]:
+    return _expressions.reserved_names(set(xacro.create_global_symbols()))
 
 
 def _collect(doc: Declarations, path: Path, label: str, stack: tuple[Path, ...]) -> XacroFile:
@@ -134,6 +141,8 @@ def _collect_include(
 ) -> None:
     where = file.where(element)
     spec = _literal(file, element, "filename")
+    if element.hasAttribute("ns"):  # a namespace is a symbol of the including scope
+        doc.names.add(_literal(file, element, "ns"))
     if in_macro:
         raise ModelError(f"{where}: an include inside a macro; accepted: includes at file level")
     if re.search(r"[*[?]", spec):

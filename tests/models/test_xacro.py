@@ -254,6 +254,8 @@ DECLARATIONS = {
     '<xacro:element xacro:name="${1}"/>': "is computed",
     '<xacro:call macro="${1}"/>': "<xacro:call macro='${1}'> is computed",
     '<xacro:macro name="m" params="__x"/>': "macro parameter '__x'",
+    '<xacro:include filename="no.xacro" ns="python" optional="true"/>': "'python' shadows",
+    '<xacro:include filename="no.xacro" ns="${1}" optional="true"/>': "ns='${1}'> is computed",
 }
 
 
