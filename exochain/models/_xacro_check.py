@@ -63,17 +63,21 @@ def check_document(path: Path, mappings: Mapping[str, str], roots: Sequence[Path
             the expression.
     """
     doc = Declarations(tuple(r.resolve() for r in roots), mappings)
-    top = _collect(doc, path, str(path), stack=())
-    reserved = _reserved()
-    bad = sorted(doc.names & reserved)
-    if bad:
+    try:
+        top = _collect(doc, path, str(path), stack=())
+        bad = sorted(doc.names & _reserved())
+        if bad:
+            raise ModelError(
+                f"{path}: the property, macro parameter or namespace {bad[0]!r} shadows one of "
+                f"xacro's global symbols; accepted: other names ({TRUST_HINT})"
+            )
+        for file in doc.files.values():
+            _check_texts(doc, file)
+        Expansion(doc).check(top)
+    except RecursionError:  # chains of thousands of includes or macros: xacro would fail too
         raise ModelError(
-            f"{path}: the property, macro parameter or namespace {bad[0]!r} shadows one of xacro's "
-            f"global symbols; accepted: other names ({TRUST_HINT})"
-        )
-    for file in doc.files.values():
-        _check_texts(doc, file)
-    Expansion(doc).check(top)
+            f"{path}: includes or macros nested too deeply; accepted: a few hundred levels"
+        ) from None
 
 
 @functools.cache

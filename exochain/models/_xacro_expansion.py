@@ -59,6 +59,7 @@ class Expansion:
         self.doc = doc
         self.macro_sizes: dict[str, tuple[int, int]] = {}
         self.block_sizes: dict[str, int] = {}
+        self.file_sizes: dict[int, tuple[int, int]] = {}
         self.active: list[str] = []
 
     def check(self, top: XacroFile) -> None:
@@ -89,7 +90,9 @@ class Expansion:
             included = self.doc.included.get(id(element))
             if included is None:  # an optional include that is missing
                 return 0, 0
-            return self.nodes(included.root.childNodes)
+            if id(included) not in self.file_sizes:  # a file included many times: walk it once
+                self.file_sizes[id(included)] = self.nodes(included.root.childNodes)
+            return self.file_sizes[id(included)]
         if name == "insert_block":
             block = element.getAttribute("name")
             return self.block(block), 1

@@ -358,3 +358,29 @@ def test_expansion_bombs_are_refused_small_ones_render(bomb: object, tmp_path: P
     path = _write(tmp_path, build(levels))  # type: ignore[operator]
     with pytest.raises(ModelError, match=rf"expands to more than {MAX_ELEMENTS} elements"):
         _xacro.render(path, {})
+
+
+def test_includes_many_times_over_are_bounded_quickly(tmp_path: Path) -> None:
+    include = '<xacro:include filename="f{n}.xacro"/>'
+    for n in range(40):  # f0 includes f1 twice, ... : 2**40 inclusions
+        body = include.format(n=n + 1) * 2 if n < 39 else '<link name="x"/>'
+        _write(
+            tmp_path,
+            f'<robot xmlns:xacro="http://www.ros.org/wiki/xacro">{body}</robot>',
+            f"f{n}.xacro",
+        )
+    path = _write(tmp_path, xacro(include.format(n=0)))
+    with pytest.raises(ModelError, match="expands to more than"):
+        _xacro.render(path, {})
+
+
+def test_thousands_of_nested_macros_are_refused_without_a_traceback(tmp_path: Path) -> None:
+    macros = "".join(
+        f'<xacro:macro name="m{n}"><xacro:m{n - 1}/></xacro:macro>' for n in range(1, 3000)
+    )
+    path = _write(
+        tmp_path,
+        xacro('<xacro:macro name="m0"><link name="x"/></xacro:macro>' + macros + "<xacro:m2999/>"),
+    )
+    with pytest.raises(ModelError, match="nested too deeply"):
+        _xacro.render(path, {})
