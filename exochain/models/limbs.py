@@ -130,18 +130,7 @@ def mount(
         rpy = _upright_rpy(text, keep, posture, up)
     elif len(rpy) != 3 or not all(math.isfinite(float(a)) for a in rpy):
         raise ParameterError(f"rpy={rpy!r}: accepted: three finite angles (rad)")
-    args: dict[str, object] = {
-        "base": base,
-        "root": _root_link(limb, label),
-        "roll": float(rpy[0]),
-        "pitch": float(rpy[1]),
-        "yaw": float(rpy[2]),
-        **base_params,
-    }
-    mount_xacro = _resources.urdf_dir() / "limb_mount.urdf.xacro"
-    merged = _merge(ET.fromstring(_xacro.render(mount_xacro, args)), limb, f"{robot}_{base}")
-    declared = _xacro.declared_args(mount_xacro)
-    params = {k: v for k, v in declared.items() if k in BASE_PARAMS[base]} | _as_text(args)
+    merged, params = _on_base(limb, label, base, rpy, base_params)
     full = build_chain(
         merged,
         source=label,
@@ -152,6 +141,30 @@ def mount(
         trusted=trusted,
     )
     return reduce_chain(full, (*BASE_JOINTS[base], *keep), posture=posture)
+
+
+def _on_base(
+    limb: ET.Element,
+    label: str,
+    base: str,
+    rpy: Sequence[float],
+    base_params: Mapping[str, float],
+) -> tuple[str, dict[str, str]]:
+    """The limb merged into the rendered mount, and the mount's parameters as text."""
+    args: dict[str, object] = {
+        "base": base,
+        "root": _root_link(limb, label),
+        "roll": float(rpy[0]),
+        "pitch": float(rpy[1]),
+        "yaw": float(rpy[2]),
+        **base_params,
+    }
+    mount_xacro = _resources.urdf_dir() / "limb_mount.urdf.xacro"
+    robot = limb.get("name", "limb")
+    merged = _merge(ET.fromstring(_xacro.render(mount_xacro, args)), limb, f"{robot}_{base}")
+    declared = _xacro.declared_args(mount_xacro)
+    params = {k: v for k, v in declared.items() if k in BASE_PARAMS[base]} | _as_text(args)
+    return merged, params
 
 
 def _check_base_params(base: str, params: Mapping[str, float]) -> None:
