@@ -1,4 +1,7 @@
-"""Every number of a URDF, checked before Pinocchio reads it: malformed numbers are errors.
+"""A URDF's tree and every number in it, checked before Pinocchio reads it.
+
+Malformed numbers are errors, and a malformed tree (`check_tree`) is one line; urdfdom would
+print its complaint on stderr.
 
 Pinocchio's URDF parser (urdfdom) drops an ``<inertial>`` whose mass or inertia it cannot parse
 (``nan``, ``inf``, ``1e400``, ``0x10``, ``1 2``), which leaves the body silently massless; it
@@ -29,14 +32,17 @@ from exochain.errors import ModelError
 _DECIMAL = re.compile(r"\s*[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?\s*")
 _INERTIA = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 _TOLERANCE = 1e-12
+_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 
 
 def check_values(root: ET.Element, label: str) -> None:
-    """Check every number of a URDF ``<robot>``.
+    """Check the tree and every number of a URDF ``<robot>``.
 
     Raises:
-        ModelError: A malformed, non-finite or non-physical number, naming the link or joint.
+        ModelError: A malformed tree (see `check_tree`), a malformed, non-finite or non-physical
+            number, naming the link or joint.
     """
+    check_tree(root, label)
     for material in root.findall("material"):
         _check_material(material, f"{label}: material {material.get('name')!r}")
     for link in root.findall("link"):
@@ -52,6 +58,57 @@ def check_values(root: ET.Element, label: str) -> None:
             _check_material(material, where)
     for joint in root.findall("joint"):
         _check_joint(joint, f"{label}: joint {joint.get('name')!r}")
+
+
+def check_tree(root: ET.Element, label: str) -> None:
+    """Check what urdfdom would otherwise report on stderr before failing: the kinematic tree.
+
+    Raises:
+        ModelError: A link or joint without a name or named twice, an unknown joint type, a
+            joint whose parent or child is not a link, a revolute or prismatic joint without a
+            ``<limit effort velocity>``, a link with two parent joints, not exactly one root,
+            or a cycle.
+    """
+    links = [link.get("name") or "" for link in root.findall("link")]
+    joints = [joint.get("name") or "" for joint in root.findall("joint")]
+    for kind, names in (("link", links), ("joint", joints)):
+        seen: set[str] = set()
+        for name in names:
+            if not name or name in seen:
+                problem = "without a name" if not name else f"named {name!r} twice"
+                raise ModelError(f"{label}: a {kind} {problem}; accepted: unique names")
+            seen.add(name)
+    parents: dict[str, str] = {}
+    defined = set(links)
+    for joint in root.findall("joint"):
+        where = f"{label}: joint {joint.get('name')!r}"
+        if joint.get("type") not in _JOINT_TYPES:
+            accepted = ", ".join(_JOINT_TYPES)
+            raise ModelError(f"{where} has type {joint.get('type')!r}; accepted: {accepted}")
+        ends = [joint.find(end) for end in ("parent", "child")]
+        parent, child = (None if e is None else e.get("link") for e in ends)
+        if parent not in defined or child not in defined:
+            raise ModelError(f"{where} joins {parent!r} to {child!r}; accepted: links it defines")
+        if child in parents:
+            raise ModelError(f"{where}: link {child!r} has two parent joints; accepted: one")
+        parents[str(child)] = str(parent)
+        limit = joint.find("limit")
+        if joint.get("type") in ("revolute", "prismatic") and (
+            limit is None or limit.get("effort") is None or limit.get("velocity") is None
+        ):
+            raise ModelError(f"{where} needs <limit effort=... velocity=...>; accepted: with both")
+    roots = [name for name in links if name not in parents]
+    if len(roots) != 1:
+        raise ModelError(f"{label}: {len(roots)} root links {roots[:5]}; accepted: exactly one")
+    rooted = {roots[0]}
+    for name in links:
+        path: set[str] = set()
+        while name not in rooted:  # walk up to a link known to hang from the root
+            if name in path:
+                raise ModelError(f"{label}: the joints around link {name!r} form a cycle")
+            path.add(name)
+            name = parents[name]
+        rooted |= path
 
 
 def number(

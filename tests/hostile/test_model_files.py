@@ -239,6 +239,19 @@ CASES: dict[str, Case] = {
     "urdf limit nan": urdf_case("<limit lower='nan'>", urdf(lower="nan")),
     "urdf zero axis": urdf_case("accepted: a non-zero direction", urdf(axis="0 0 0")),
     "urdf joint moving no mass": urdf_case("joint 'pivot' moves no mass", urdf(mass="0")),
+    "urdf joint to a missing link": urdf_case(
+        "joins 'frame' to 'ghost'; accepted: links it defines",
+        urdf().replace('<child link="bob"/>', '<child link="ghost"/>'),
+    ),
+    "urdf kinematic cycle": urdf_case(
+        "form a cycle",
+        urdf().replace(
+            "</robot>",
+            '<link name="a"/><link name="b"/><joint name="ab" type="fixed"><parent link="a"/>'
+            '<child link="b"/></joint><joint name="ba" type="fixed"><parent link="b"/>'
+            '<child link="a"/></joint></robot>',
+        ),
+    ),
     # meshes
     "mesh package:// escaping its package": urdf_case(
         "resolves to '/etc/passwd', outside", urdf(visual=mesh(ESCAPE_UP))

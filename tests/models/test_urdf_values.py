@@ -9,6 +9,8 @@ import pinocchio as pin
 import pytest
 
 from exochain import ModelError, load_model
+from exochain.models._urdf_values import check_tree
+from exochain.models._xml import parse_urdf_root
 from exochain.models.limbs import mount
 from tests.hostile.payloads import BILLION_LAUGHS, urdf
 
@@ -85,3 +87,61 @@ def test_a_billion_laughs_is_refused_at_once(tmp_path: Path) -> None:
 def test_a_limb_is_checked_before_it_is_turned_upright() -> None:
     with pytest.raises(ModelError, match=r"<string>: link 'bob' <mass value='nan'>"):
         mount(urdf(mass="nan"), ["pivot"], base="fixed")
+
+
+def _edit(old: str, new: str) -> str:
+    text = urdf()
+    assert old in text
+    return text.replace(old, new)
+
+
+TREES = {
+    "missing parent link": (('<parent link="frame"/>', '<parent link="nope"/>'), "joins 'nope'"),
+    "unknown joint type": (('type="revolute"', 'type="hinge"'), "has type 'hinge'; accepted:"),
+    "no limit": (
+        ('<limit lower="-6" upper="6" effort="100" velocity="100"/>', ""),
+        "needs <limit effort=... velocity=...>",
+    ),
+    "link named twice": (('<link name="bob">', '<link name="frame">'), "named 'frame' twice"),
+    "two roots": (('<link name="frame"/>', '<link name="frame"/><link name="extra"/>'), "2 root"),
+    "unnamed link": (('<link name="frame"/>', '<link name="frame"/><link/>'), "without a name"),
+    "two parents": (
+        (
+            "</robot>",
+            '<joint name="j2" type="fixed"><parent link="frame"/><child link="bob"/>'
+            "</joint></robot>",
+        ),
+        "link 'bob' has two parent joints",
+    ),
+    "cycle": (
+        (
+            "</robot>",
+            '<link name="a"/><link name="b"/>'
+            '<joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>'
+            '<joint name="ba" type="fixed"><parent link="b"/><child link="a"/></joint></robot>',
+        ),
+        "form a cycle",
+    ),
+}
+
+
+@pytest.mark.parametrize("name", sorted(TREES))
+def test_a_malformed_tree_is_one_line_before_pinocchio_prints_to_stderr(
+    name: str, capfd: pytest.CaptureFixture[str]
+) -> None:
+    (old, new), fragment = TREES[name]
+    with pytest.raises(ModelError) as info:
+        load_model(_edit(old, new))
+    assert fragment in str(info.value) and "\n" not in str(info.value)
+    assert capfd.readouterr().err == ""  # urdfdom never saw it
+
+
+def test_a_deep_chain_is_checked_in_linear_time() -> None:
+    links = "".join(f'<link name="l{i}"/>' for i in range(20000))
+    joints = "".join(
+        f'<joint name="j{i}" type="fixed"><parent link="l{i}"/><child link="l{i + 1}"/></joint>'
+        for i in range(19999)
+    )
+    start = time.perf_counter()
+    check_tree(parse_urdf_root(f"<robot name='deep'>{links}{joints}</robot>", "deep"), "deep")
+    assert time.perf_counter() - start < 2
