@@ -23,6 +23,7 @@ from __future__ import annotations
 import functools
 import itertools
 import re
+import unicodedata
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -118,9 +119,10 @@ def _collect_element(
         in_macro = True
     elif tag == "xacro:property":
         name = _literal(file, element, "name")
-        doc.names.add(name)
+        doc.names.add(unicodedata.normalize("NFKC", name))  # as Python reads identifiers
         if not element.hasAttribute("value") and not element.hasAttribute("default"):
             doc.blocks.setdefault(name, []).append(element)
+            in_macro = True  # a block is expanded where it is inserted, maybe in another file
     elif tag == "xacro:arg":
         doc.args.setdefault(element.getAttribute("name"), []).append(
             element.getAttribute("default")
@@ -146,9 +148,12 @@ def _collect_include(
     where = file.where(element)
     spec = _literal(file, element, "filename")
     if element.hasAttribute("ns"):  # a namespace is a symbol of the including scope
-        doc.names.add(_literal(file, element, "ns"))
+        doc.names.add(unicodedata.normalize("NFKC", _literal(file, element, "ns")))
     if in_macro:
-        raise ModelError(f"{where}: an include inside a macro; accepted: includes at file level")
+        raise ModelError(
+            f"{where}: an include inside a macro or a property block (resolved where it is "
+            "expanded); accepted: includes at file level"
+        )
     if re.search(r"[*[?]", spec):
         raise ModelError(f"{where}: include {spec!r} is a glob; accepted: one file by name")
     target = (file.path.parent / spec).resolve()
@@ -170,7 +175,7 @@ def _collect_macro(doc: Declarations, file: XacroFile, element: _Node) -> None:
         name = param.lstrip("*")
         if not name.isidentifier() or name.startswith("_"):
             raise ModelError(f"{file.where(element)}: macro parameter {param!r}; {TRUST_HINT}")
-        doc.names.add(name)
+        doc.names.add(unicodedata.normalize("NFKC", name))
 
 
 def macro_params(file: XacroFile, element: _Node) -> list[tuple[str, str]]:

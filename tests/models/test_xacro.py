@@ -384,3 +384,13 @@ def test_thousands_of_nested_macros_are_refused_without_a_traceback(tmp_path: Pa
     )
     with pytest.raises(ModelError, match="nested too deeply"):
         _xacro.render(path, {})
+
+
+def test_an_include_in_a_property_block_and_fullwidth_names_are_refused(tmp_path: Path) -> None:
+    block = '  <xacro:property name="b"><xacro:include filename="x.xacro"/></xacro:property>\n'
+    path = _write(tmp_path, xacro(block))
+    with pytest.raises(ModelError, match="an include inside a macro or a property block"):
+        _xacro.render(path, {})
+    path = _write(tmp_path, xacro('  <xacro:macro name="m" params="\uff53\uff49\uff4e"/>\n'))
+    with pytest.raises(ModelError, match="'sin' shadows"):  # Python reads it as sin
+        _xacro.render(path, {})
