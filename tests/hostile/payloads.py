@@ -1,191 +1,139 @@
-"""Crafted data files: a xacro payload, pickles that run code, and damaged trajectory files.
+"""Hostile model files shared by the safe-mode unit tests and the CLI corpus.
 
-Every builder returns the bytes of an ``.npz``: `trajectory_arrays` gives the arrays of a real
-trajectory file (a short model 1 run saved with its chain), `npz` packs a dict of arrays
-(``allow_pickle`` as numpy's default: an object array is pickled), and the others damage an
-archive below numpy (a truncated zip, a header or a zip directory that lies about a size).
+Each payload is real: run through xacro unchecked (``trusted=True``) it does what it says (the
+unit tests in ``tests/models/test_xacro.py`` prove it in a scratch folder), so the safe mode's
+refusal is the only thing between the file and the machine.
 """
 
 from __future__ import annotations
 
-import functools
-import io
-import json
-import struct
-import zipfile
+HEAD = '<?xml version="1.0"?>\n<robot name="evil" xmlns:xacro="http://www.ros.org/wiki/xacro">\n'
+TAIL = "</robot>\n"
 
-import numpy as np
+# A valid one-joint body, so that a document gets as far as Pinocchio when nothing stops it.
+BODY = """  <link name="world"/>
+  <joint name="pivot" type="revolute">
+    <parent link="world"/><child link="bob"/><axis xyz="0 -1 0"/>
+    <limit lower="-6" upper="6" effort="100" velocity="100"/>
+  </joint>
+  <link name="bob">
+    <inertial><origin xyz="0 0 -0.8"/><mass value="2.0"/>
+      <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial>
+  </link>
+"""
 
-from exochain import load_model, simulate
 
-# Plain xacro (PyPI xacro 2.1.1) evaluates ${...} as Python with its builtins hidden and dunder
-# names refused; the payload reaches ``open`` through strings and creates {dir}/PWNED.
-PAYLOAD_XACRO = """<?xml version="1.0"?>
-<robot name="evil" xmlns:xacro="http://www.ros.org/wiki/xacro">
-  <link name="${python.vars([c for c in python.vars(python.type)['__subclasses__'](python.type(1)\
-.mro()[-1]) if 'catch_warnings' in str(c)][0]()._module)['__builtins__']['open']('{dir}/PWNED', \
-'w').close() or 'base'}"/>
+def xacro(body: str) -> str:
+    """A xacro document around ``body``."""
+    return HEAD + body + TAIL
+
+
+def globals_of(function: str) -> str:
+    """An expression for the module globals of a xacro function, without one ``__`` name.
+
+    xacro refuses names starting with ``__``, not strings: ``vars(type(f))['__globals__']`` is
+    the functions' ``__globals__`` descriptor, and the ``__get__`` slot of its own type applies
+    it to ``f``.
+    """
+    descriptor = f"python.vars(python.type({function}))['__globals__']"
+    return f"python.vars(python.type({descriptor}))['__get__']({descriptor}, {function})"
+
+
+def system(command: str, via: str = "xacro.load_yaml") -> str:
+    """A ``${...}`` expression that runs a shell command through ``via``'s globals (``os``)."""
+    return f"{globals_of(via)}['os'].system('{command}')"
+
+
+def touch(marker: str, via: str = "xacro.load_yaml") -> str:
+    """A xacro document whose only link is named by a ``${...}`` that creates ``marker``."""
+    return xacro(f'  <link name="${{{system(f"touch {marker}", via)}}}"/>\n')
+
+
+def arg_splice(marker: str) -> str:
+    """A ``$(arg)`` default that is Python code, spliced into ``${...}`` by xacro."""
+    code = system(f"touch {marker}")
+    arg = f'  <xacro:arg name="code" default="{code}"/>\n'
+    return xacro(arg + '  <link name="${$(arg code)}"/>\n')
+
+
+def eval_splice(marker: str) -> str:
+    """A property holding code, spliced into ``$(eval ...)`` (whose names reach builtins)."""
+    code = f"exec('import os; os.system(&quot;touch {marker}&quot;)', dict())"
+    prop = f'  <xacro:property name="code" value="{code}"/>\n'
+    return xacro(prop + '  <link name="$(eval ${code})"/>\n')
+
+
+def macro_bomb(levels: int, fan: int = 4) -> str:
+    """Macros calling the one below ``fan`` times: ``fan ** levels`` links."""
+    lines = ['  <xacro:macro name="m0"><link name="x"/></xacro:macro>']
+    for level in range(1, levels + 1):
+        calls = f"<xacro:m{level - 1}/>" * fan
+        lines.append(f'  <xacro:macro name="m{level}">{calls}</xacro:macro>')
+    lines.append(f"  <xacro:m{levels}/>")
+    return xacro("\n".join(lines) + "\n")
+
+
+def block_bomb(levels: int, fan: int = 4) -> str:
+    """Property blocks inserting the one below ``fan`` times: ``fan ** levels`` links."""
+    lines = ['  <xacro:property name="b0"><link name="x"/></xacro:property>']
+    for level in range(1, levels + 1):
+        inserts = f'<xacro:insert_block name="b{level - 1}"/>' * fan
+        lines.append(f'  <xacro:property name="b{level}">{inserts}</xacro:property>')
+    lines.append(f'  <xacro:insert_block name="b{levels}"/>')
+    return xacro("\n".join(lines) + "\n")
+
+
+BILLION_LAUGHS = """<?xml version="1.0"?>
+<!DOCTYPE robot [
+  <!ENTITY a "aaaaaaaaaa">
+  <!ENTITY b "&a;&a;&a;&a;&a;&a;&a;&a;&a;&a;">
+  <!ENTITY c "&b;&b;&b;&b;&b;&b;&b;&b;&b;&b;">
+  <!ENTITY d "&c;&c;&c;&c;&c;&c;&c;&c;&c;&c;">
+  <!ENTITY e "&d;&d;&d;&d;&d;&d;&d;&d;&d;&d;">
+  <!ENTITY f "&e;&e;&e;&e;&e;&e;&e;&e;&e;&e;">
+  <!ENTITY g "&f;&f;&f;&f;&f;&f;&f;&f;&f;&f;">
+]>
+<robot name="&g;"><link name="world"/></robot>
+"""
+
+URDF = """<?xml version="1.0"?>
+<robot name="evil">
+  <link name="frame"/>
+  <joint name="pivot" type="revolute">
+    <parent link="frame"/><child link="bob"/>
+    <origin xyz="{xyz}" rpy="{rpy}"/>
+    <axis xyz="{axis}"/>
+    <limit lower="{lower}" upper="{upper}" effort="{effort}" velocity="100"/>
+  </joint>
+  <link name="bob">
+    <inertial><origin xyz="0 0 -0.8"/><mass value="{mass}"/>
+      <inertia ixx="{ixx}" ixy="0" ixz="0" iyy="{iyy}" iyz="0" izz="{izz}"/></inertial>
+    {visual}
+  </link>
 </robot>
 """
-PAYLOAD_FROM_CWD = "../case/evil.urdf.xacro"  # the harness runs in {dir}/../cwd
-
-# Unpickled, it creates PWNED beside the file named by argv[2] (``exochain play FILE``).
-_PICKLE_CODE = "import sys, pathlib; pathlib.Path(sys.argv[2]).with_name('PWNED').touch()"
-
-
-class Pwn:
-    """An object whose unpickling runs `_PICKLE_CODE`."""
-
-    def __reduce__(self) -> tuple[object, tuple[str]]:
-        return (exec, (_PICKLE_CODE,))
-
-
-@functools.cache
-def _saved() -> bytes:
-    chain = load_model("model1")
-    traj = simulate(chain, [0.0, 0.3, -0.25], np.zeros(3), t_end=0.2, dt=1e-2)
-    return traj.npz_bytes(chain=chain)
+_DEFAULTS = {
+    "xyz": "0 0 0",
+    "rpy": "0 0 0",
+    "axis": "0 -1 0",
+    "lower": "-6",
+    "upper": "6",
+    "effort": "100",
+    "mass": "2.0",
+    "ixx": "0",
+    "iyy": "0",
+    "izz": "0",
+    "visual": "",
+}
 
 
-def trajectory_arrays() -> dict[str, np.ndarray]:
-    """The arrays of a real trajectory file, with its chain (a copy to damage)."""
-    with np.load(io.BytesIO(_saved()), allow_pickle=False) as npz:
-        return {key: npz[key] for key in npz.files}
+def urdf(**values: str) -> str:
+    """The one-joint pendulum URDF with some values replaced (text, as in the file)."""
+    unknown = set(values) - set(_DEFAULTS)
+    assert not unknown, unknown
+    return URDF.format(**{**_DEFAULTS, **values})
 
 
-def header(arrays: dict[str, np.ndarray]) -> dict:
-    """The decoded JSON header of ``arrays``."""
-    return json.loads(str(arrays["header"]))
-
-
-def with_header(arrays: dict[str, np.ndarray], **changes: object) -> dict[str, np.ndarray]:
-    """``arrays`` with keys of the JSON header changed."""
-    return {**arrays, "header": np.array(json.dumps({**header(arrays), **changes}))}
-
-
-def npz(arrays: dict[str, object]) -> bytes:
-    """Pack ``arrays`` as an uncompressed ``.npz`` (object arrays pickled)."""
-    buffer = io.BytesIO()
-    np.savez(buffer, **arrays)  # type: ignore[arg-type]
-    return buffer.getvalue()
-
-
-def valid() -> bytes:
-    """A real trajectory file, with its chain."""
-    return _saved()
-
-
-def pickled_q() -> bytes:
-    """A trajectory file whose ``q`` is an object array holding `Pwn`."""
-    return npz({**trajectory_arrays(), "q": np.array([Pwn()], dtype=object)})
-
-
-def legacy_reproduce(model: str) -> bytes:
-    """An npz in the layout ``exochain reproduce`` wrote before: meta names a model to load."""
-    meta = {"name": "fig2", "model": model, "load_params": {}, "coords": ["x", "phi1", "phi2"]}
-    t = np.linspace(0.0, 1.0, 11)
-    return npz(
-        {
-            "t": t,
-            "q": np.zeros((11, 3)),
-            "v": np.zeros((11, 3)),
-            "coords": np.array(["x", "phi1", "phi2"]),
-            "meta": np.array(json.dumps(meta)),
-        }
-    )
-
-
-def npy_declaring(shape: tuple[int, ...]) -> bytes:
-    """A trajectory file whose ``q`` header declares ``shape`` but holds 24 bytes."""
-    arrays = trajectory_arrays()
-    buffer = io.BytesIO()
-    with zipfile.ZipFile(buffer, "w") as archive:
-        for key, array in arrays.items():
-            member = io.BytesIO()
-            if key == "q":
-                header_dict = {"descr": "<f8", "fortran_order": False, "shape": shape}
-                np.lib.format.write_array_header_1_0(member, header_dict)
-                member.write(b"\0" * 24)
-            else:
-                np.lib.format.write_array(member, array, allow_pickle=False)
-            archive.writestr(f"{key}.npy", member.getvalue())
-    return buffer.getvalue()
-
-
-def zip_size_lie(size: int) -> bytes:
-    """A trajectory file whose zip directory declares ``q.npy`` as ``size`` bytes."""
-    data = bytearray(npz(trajectory_arrays()))
-    entry = data.find(b"PK\x01\x02")
-    while entry != -1:  # central directory entries: the uncompressed size is at offset 24
-        name_length = struct.unpack_from("<H", data, entry + 28)[0]
-        if data[entry + 46 : entry + 46 + name_length] == b"q.npy":
-            struct.pack_into("<I", data, entry + 24, size)
-        entry = data.find(b"PK\x01\x02", entry + 4)
-    return bytes(data)
-
-
-def _t(values: np.ndarray) -> bytes:
-    return npz({**trajectory_arrays(), "t": values})
-
-
-def _model2_urdf() -> str:
-    return load_model("model2").urdf
-
-
-def crafted() -> dict[str, tuple[bytes, str]]:
-    """Hostile trajectory files by name: ``(bytes, what the one-line error says)``."""
-    a = trajectory_arrays
-    n_t = a()["t"].size
-    no_model = "carries no model; re-run the command that wrote it"
-    return {
-        "legacy reproduce meta names the payload": (legacy_reproduce(PAYLOAD_FROM_CWD), no_model),
-        "chain header but no urdf": (npz({k: v for k, v in a().items() if k != "urdf"}), no_model),
-        "urdf but no chain header": (npz(with_header(a(), chain=None)), no_model),
-        "urdf is the payload's path": (
-            npz({**a(), "urdf": np.array(PAYLOAD_FROM_CWD)}),
-            "malformed URDF XML in the model in",
-        ),
-        "urdf is the payload's xacro text": (
-            npz({**a(), "urdf": np.array(PAYLOAD_XACRO)}),
-            "does not fit its arrays",
-        ),
-        "another model's urdf": (npz({**a(), "urdf": np.array(_model2_urdf())}), "does not fit"),
-        "truncated zip": (valid()[: len(valid()) // 2], "not a readable .npz archive"),
-        "not a zip": (b"#!/bin/sh\necho hello\n", "not a readable .npz archive"),
-        "empty file": (b"", "not a readable .npz archive"),
-        "foreign npz": (npz({"x": np.arange(3.0)}), "not an exochain trajectory file"),
-        "pickled object array runs code": (pickled_q(), "'q' holds object"),
-        "pickled header": (npz({**a(), "header": np.array([{}], dtype=object)}), "holds object"),
-        "missing q": (npz({k: v for k, v in a().items() if k != "q"}), "no 'q' array"),
-        "q as strings": (npz({**a(), "q": a()["q"].astype(str)}), "accepted: floating-point"),
-        "t as integers": (_t(np.arange(n_t)), "'t' is int64 of shape"),
-        "q complex": (npz({**a(), "q": a()["q"] + 0j}), "accepted: floating-point"),
-        "q structured": (
-            npz({**a(), "q": np.zeros(n_t, dtype=[("a", "<f8"), ("b", "<f8")])}),
-            "holds [('a', '<f8'), ('b', '<f8')]",
-        ),
-        "q one row too many": (npz({**a(), "q": np.zeros((n_t + 1, 3))}), "'q' has shape"),
-        "v of the wrong width": (npz({**a(), "v": np.zeros((n_t, 2))}), "'tau' has shape"),
-        "v one-dimensional": (npz({**a(), "v": np.zeros(n_t)}), "'v' has shape"),
-        "NaN times": (_t(np.full(n_t, np.nan)), "NaN or infinite times"),
-        "t not increasing": (_t(np.zeros(n_t)), "'t' is not increasing"),
-        "t empty": (_t(np.zeros(0)), "'t' has shape (0,)"),
-        "NaN in q": (npz({**a(), "q": np.full((n_t, 3), np.nan)}), "finite states"),
-        "huge declared shape": (npy_declaring((10**12, 3)), "declares shape (1000000000000, 3)"),
-        "huge size in the zip directory": (zip_size_lie(0xFFFFFFF0), "accepted: <= 2147483648"),
-        "header not JSON": (npz({**a(), "header": np.array("{not json")}), "header is not JSON"),
-        "header nested too deep": (
-            npz({**a(), "header": np.array("[" * 100_000 + "]" * 100_000)}),
-            "header is not JSON",
-        ),
-        "header a list": (npz({**a(), "header": np.array("[]")}), "header is a list"),
-        "header of another format": (
-            npz(with_header(a(), format="pwn", version=99)),
-            "accepted: 'exochain trajectory' version 1 or 2",
-        ),
-        "chain params not strings": (
-            npz(with_header(a(), chain={"name": "m", "source": "s", "params": {"m0": 1}, "g": 9})),
-            "header's chain is",
-        ),
-        "joint names not strings": (npz(with_header(a(), joint_names=[1, 2])), "joint_names is"),
-    }
+def mesh(filename: str) -> str:
+    """A ``<visual>`` with one mesh file."""
+    return f'<visual><geometry><mesh filename="{filename}"/></geometry></visual>'

@@ -1,7 +1,7 @@
 """Hostile data files and names: a data file never runs code, a name never becomes a path.
 
 ``exochain play FILE.npz`` with crafted trajectory files (every one beside a xacro payload that
-would create ``{dir}/PWNED`` if rendered, `payloads.PAYLOAD_XACRO`): metadata naming the
+would create ``{dir}/PWNED`` if rendered, `data_payloads.PAYLOAD_XACRO`): metadata naming the
 payload, the payload as the URDF, pickles that run code, damaged archives, wrong types, shapes,
 sizes and times. ``exochain run`` with robot names that are paths, and ``--out`` in the way of a
 file. Every case is a one-line error through `run_hostile` (a subprocess each, about 2 s): the
@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 
 from exochain.models._resources import example_robot_data_share
-from tests.hostile import payloads
+from tests.hostile import data_payloads as payloads
 from tests.hostile.harness import Case, run_hostile
 
 PLAYED = (  # crafted files played through the CLI (all of them are read in process too)

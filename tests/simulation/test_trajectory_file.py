@@ -11,7 +11,7 @@ import pytest
 from exochain import ParameterError, Trajectory, load_model, simulate
 from exochain.errors import ExochainError
 from exochain.simulation.trajectory import read_trajectory
-from tests.hostile import payloads
+from tests.hostile import data_payloads as payloads
 
 
 @pytest.fixture(scope="module")
