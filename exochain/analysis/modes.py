@@ -1,0 +1,437 @@
+"""Normal modes of a chain at an equilibrium: linearization, quadratic eigenproblem, projection.
+
+`linearize` expands the equations of motion about a configuration ``q`` at rest (default: all
+paper coordinates zero, the springs relaxed) to ``M p'' + D p' + K p = 0`` in paper
+coordinates: ``M`` is Pinocchio's CRBA (`exochain.dynamics.terms.mass_matrix`), the gravity
+stiffness ``dg/dq`` is Pinocchio's analytic derivative, and every other force (the model file's
+springs and dampers, the given forces) is linearized numerically: ``K_f = -dQ/dq`` and
+``D = -dQ/dv`` by central differences (step `STEP`) of the total generalized force at rest.
+Relays (`exochain.forces.RelayLaw`, hard or smoothed) are left out: ``E sign(v)`` has no
+linearization at ``v = 0``. For linear springs and dampers the differences are exact up to
+rounding.
+
+`normal_modes` solves ``M s^2 + D s + K = 0`` in the state-space companion form
+``x' = A x``, ``x = (p, p')``, with `scipy.linalg.eig`. Each complex pair ``s = -sigma +- i w_d``
+is one oscillating mode (natural frequency ``|s| / 2 pi``, damped ``w_d / 2 pi``, damping ratio
+``sigma / |s|``, decay rate ``sigma``); each real ``s`` is a non-oscillating mode of its own. The
+mode shape is the position part of the eigenvector, scaled so that its largest component is 1.
+
+Legs (the two coordinates of ``pair``): "still" if both components are below `STILL`; "one
+leg" if the smaller over the larger modulus is below `ONE_LEG`; else "in phase" if their phase
+difference is below 90 degrees, "opposite" otherwise. The base share is the part of the mode's
+kinetic energy ``u^H M u`` that falls on the base coordinates (``sum_i Re(conj(u_i) (M u)_i)``
+over them; coordinates couple, so a share can leave [0, 1] by a little).
+
+An initial state ``(q0, v0)`` is projected on the eigenvectors (``x0 - x_eq = R c``); a mode's
+initial amplitude is the peak of its largest coordinate (units of that coordinate, m or rad),
+and after ``t`` seconds it is ``amplitude * exp(-decay t)``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+import pinocchio as pin
+import scipy.linalg
+
+from exochain.chain import Chain
+from exochain.dynamics.terms import mass_matrix
+from exochain.errors import ParameterError
+from exochain.forces import Force, RelayLaw, model_forces
+from exochain.simulation.system import System, single_aba
+
+STEP = 1e-6  # central-difference step of the force linearization, m and rad (m/s, rad/s)
+STILL = 1e-9  # a leg component below this (the largest component is 1) does not move
+ONE_LEG = 0.1  # smaller over larger leg modulus below this: "one leg"
+
+
+@dataclass(frozen=True, eq=False)
+class Linearization:
+    """``M p'' + D p' + K p = 0`` about ``q`` at rest, in paper coordinates.
+
+    Attributes:
+        coords: The paper coordinates (n).
+        q: (n,) the configuration, m and rad.
+        mass: (n, n) ``M``, kg and kg m^2.
+        stiffness: (n, n) ``K = dg/dq - dQ/dq`` (gravity and springs), N/m and N m/rad.
+        damping: (n, n) ``D = -dQ/dv``, N s/m and N m s/rad.
+        imbalance: (n,) the paper generalized force left at ``q`` at rest (relays out), N and
+            N m: zero at an equilibrium.
+    """
+
+    coords: tuple[str, ...]
+    q: np.ndarray
+    mass: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray
+    imbalance: np.ndarray
+
+    @property
+    def residual(self) -> float:
+        """The largest entry of `imbalance` (N or N m)."""
+        return float(np.max(np.abs(self.imbalance), initial=0.0))
+
+
+@dataclass(frozen=True, kw_only=True)
+class Mode:
+    """One mode of the linearized chain.
+
+    Attributes:
+        eigenvalue: ``s`` (1/s), the one with ``Im s >= 0`` of a pair.
+        natural_frequency_hz: ``|s| / 2 pi``, Hz.
+        damped_frequency_hz: ``Im s / 2 pi``, Hz (0 for a non-oscillating mode).
+        damping_ratio: ``-Re s / |s|`` (NaN at ``s = 0``).
+        decay_rate: ``-Re s``, 1/s (negative: the mode grows).
+        shape: (n,) the position part, paper coordinates, largest component 1 (complex).
+        legs: "in phase", "opposite", "one leg", "still", or "" without a pair.
+        leg_phase_deg: The phase of the second leg's component relative to the first's, deg.
+        leg_ratio: The smaller over the larger leg modulus.
+        base_share: The base coordinates' share of the mode's kinetic energy.
+        initial_amplitude: Peak of the largest coordinate in the initial state's projection
+            (m or rad; NaN without an initial state).
+    """
+
+    eigenvalue: complex
+    natural_frequency_hz: float
+    damped_frequency_hz: float
+    damping_ratio: float
+    decay_rate: float
+    shape: tuple[complex, ...]
+    legs: str
+    leg_phase_deg: float
+    leg_ratio: float
+    base_share: float
+    initial_amplitude: float
+
+    @property
+    def oscillating(self) -> bool:
+        """Whether the mode is a complex pair."""
+        return self.damped_frequency_hz > 0.0
+
+    def amplitude(self, t: float) -> float:
+        """Return the amplitude after ``t`` seconds: ``initial_amplitude * exp(-decay t)``."""
+        return self.initial_amplitude * math.exp(-self.decay_rate * t)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Return the mode as JSON-ready plain types (complex as ``[re, im]``, NaN as None)."""
+        return {
+            "eigenvalue": [self.eigenvalue.real, self.eigenvalue.imag],
+            "natural_frequency_hz": _plain(self.natural_frequency_hz),
+            "damped_frequency_hz": _plain(self.damped_frequency_hz),
+            "damping_ratio": _plain(self.damping_ratio),
+            "decay_rate": _plain(self.decay_rate),
+            "shape_re": [z.real for z in self.shape],
+            "shape_im": [z.imag for z in self.shape],
+            "legs": self.legs,
+            "leg_phase_deg": _plain(self.leg_phase_deg),
+            "leg_ratio": _plain(self.leg_ratio),
+            "base_share": _plain(self.base_share),
+            "initial_amplitude": _plain(self.initial_amplitude),
+        }
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class ModeAnalysis:
+    """The modes of a chain at an equilibrium and an initial state's share in each.
+
+    Attributes:
+        chain: The chain's name.
+        linearization: The linear equations.
+        modes: The modes, by natural frequency.
+        undamped_frequencies_hz: (n,) ``sqrt`` of the eigenvalues of ``(K, M)`` (symmetric
+            part of ``K``) over ``2 pi``, Hz; NaN for a negative one (an unstable direction).
+        pair: The legs' coordinates, or None.
+        base: The base coordinates.
+        q0: (n,) the projected initial configuration, or None.
+        v0: (n,) the projected initial velocities, or None.
+        eigenvalues: (2n,) every ``s`` of the state-space form.
+        eigenvectors: (2n, 2n) their right eigenvectors (columns).
+        coefficients: (2n,) the initial state's modal coordinates (zero without one).
+    """
+
+    chain: str
+    linearization: Linearization
+    modes: tuple[Mode, ...]
+    undamped_frequencies_hz: tuple[float, ...]
+    pair: tuple[str, str] | None
+    base: tuple[str, ...]
+    q0: np.ndarray | None
+    v0: np.ndarray | None
+    eigenvalues: np.ndarray
+    eigenvectors: np.ndarray
+    coefficients: np.ndarray
+
+    @property
+    def slowest(self) -> int | None:
+        """Index of the excited mode that decays slowest (None without an initial state)."""
+        excited = [i for i, m in enumerate(self.modes) if m.initial_amplitude > 0.0]
+        return min(excited, key=lambda i: self.modes[i].decay_rate) if excited else None
+
+    def response(self, t: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+        """Return the linear response: paper ``q(t)`` and ``v(t)``, each (n_t, n).
+
+        The modal superposition ``x_eq + sum_j c_j r_j exp(s_j t)`` of the initial state.
+        """
+        times = np.atleast_1d(np.asarray(t, dtype=float))
+        growth = np.exp(np.outer(times, self.eigenvalues)) * self.coefficients
+        x = (growth @ self.eigenvectors.T).real
+        n = len(self.linearization.coords)
+        return self.linearization.q + x[:, :n], x[:, n:]
+
+    def to_dict(self) -> dict[str, Any]:
+        """Return the analysis as JSON-ready plain types (the matrices as nested lists)."""
+        lin = self.linearization
+        return {
+            "chain": self.chain,
+            "coords": list(lin.coords),
+            "q": lin.q.tolist(),
+            "mass": lin.mass.tolist(),
+            "stiffness": lin.stiffness.tolist(),
+            "damping": lin.damping.tolist(),
+            "imbalance": lin.imbalance.tolist(),
+            "undamped_frequencies_hz": [_plain(f) for f in self.undamped_frequencies_hz],
+            "pair": None if self.pair is None else list(self.pair),
+            "base": list(self.base),
+            "q0": None if self.q0 is None else self.q0.tolist(),
+            "v0": None if self.v0 is None else self.v0.tolist(),
+            "slowest": self.slowest,
+            "modes": [mode.to_dict() for mode in self.modes],
+        }
+
+
+def _plain(value: float) -> float | None:
+    return None if math.isnan(value) else float(value)
+
+
+def _linear_forces(chain: Chain, forces: Sequence[Force], include_model: bool) -> System:
+    every = [*(model_forces(chain) if include_model else []), *forces]
+    bound = [force.bind(chain, 1) for force in every]
+    kept = [force for force in bound if not isinstance(force.elementwise(), RelayLaw)]
+    return System(chain, kept, batch=1, aba=single_aba(chain), include_model=False)
+
+
+def linearize(
+    chain: Chain,
+    forces: Sequence[Force] = (),
+    *,
+    q: npt.ArrayLike | None = None,
+    model_forces: bool = True,
+) -> Linearization:
+    """Linearize the chain and its forces (relays left out) about ``q`` at rest.
+
+    Args:
+        chain: A planar chain (paper coordinates).
+        forces: Further forces (e.g. a scenario's dampers and springs); relays are dropped.
+        q: (n,) paper configuration, m and rad (default zero).
+        model_forces: Include the model file's dampers, springs and straps.
+    """
+    T, T_inv = chain.paper.T, chain.paper.T_inv
+    n = chain.nv
+    p = np.zeros(n) if q is None else np.asarray(q, dtype=float)
+    if p.shape != (n,) or not np.all(np.isfinite(p)):
+        raise ParameterError(f"q has shape {p.shape}; accepted: ({n},) finite paper coordinates")
+    qj = T_inv @ p
+    system = _linear_forces(chain, forces, model_forces)
+
+    def force(dq: np.ndarray, dv: np.ndarray) -> np.ndarray:
+        config = chain.configuration(qj + dq)[None, :]
+        return system.generalized_force(0.0, config, dv[None, :])[0]
+
+    dQdq, dQdv = np.zeros((n, n)), np.zeros((n, n))
+    for j in range(n):
+        e = np.zeros(n)
+        e[j] = STEP
+        dQdq[:, j] = (force(e, 0 * e) - force(-e, 0 * e)) / (2 * STEP)
+        dQdv[:, j] = (force(0 * e, e) - force(0 * e, -e)) / (2 * STEP)
+    config = chain.configuration(qj)
+    data = chain.model.createData()
+    dgdq = np.array(pin.computeGeneralizedGravityDerivatives(chain.model, data, config))
+    gravity = np.array(pin.computeGeneralizedGravity(chain.model, data, config))
+    imbalance = T_inv.T @ (force(0 * qj, 0 * qj) - gravity)
+    K = T_inv.T @ (dgdq - dQdq) @ T_inv
+    D = T_inv.T @ (-dQdv) @ T_inv
+    M = mass_matrix(chain, T @ qj, coords="paper")
+    return Linearization(chain.paper.names, p, M, K, D, imbalance)
+
+
+def equilibrium(
+    chain: Chain,
+    forces: Sequence[Force] = (),
+    *,
+    q: npt.ArrayLike | None = None,
+    model_forces: bool = True,
+    tol: float = 1e-9,
+) -> np.ndarray:
+    """Return the static equilibrium (n,) nearest ``q`` (paper, default zero) by Newton steps.
+
+    Each step solves ``K dq = imbalance`` of `linearize` (e.g. model 3's base sinking on its
+    vertical spring ``c_y``) until the imbalance is below ``tol`` (N, N m).
+
+    Raises:
+        ParameterError: No equilibrium reached in 50 steps (or ``K`` singular there).
+    """
+    lin = linearize(chain, forces, q=q, model_forces=model_forces)
+    for _ in range(50):
+        if lin.residual < tol:
+            return lin.q
+        try:
+            step = np.linalg.solve(lin.stiffness, lin.imbalance)
+        except np.linalg.LinAlgError:
+            break
+        lin = linearize(chain, forces, q=lin.q + step, model_forces=model_forces)
+    raise ParameterError(
+        f"no equilibrium of {chain.name} found from q (imbalance {lin.residual:.3g}); "
+        "give q near one"
+    )
+
+
+def legs_and_base(chain: Chain) -> tuple[tuple[str, str] | None, tuple[str, ...]]:
+    """Return the default legs and base: the first joint with two child joints is the hub.
+
+    The legs are the hub's first two children, the base the hub and its ancestors (model 1
+    and 2: ``x``; model 3: ``x, y, phi``). Without a hub: no legs, no base.
+    """
+    model = chain.model
+    names = chain.paper.names
+    for joint in range(1, model.njoints):
+        children = [j for j in range(1, model.njoints) if model.parents[j] == joint]
+        if len(children) >= 2:
+            base = []
+            while joint > 0:
+                base.append(names[model.idx_vs[joint]])
+                joint = model.parents[joint]
+            legs = (names[model.idx_vs[children[0]]], names[model.idx_vs[children[1]]])
+            return legs, tuple(reversed(base))
+    return None, ()
+
+
+def _legs(u: np.ndarray, ia: int, ib: int) -> tuple[str, float, float]:
+    a, b = u[ia], u[ib]
+    big, small = max(abs(a), abs(b)), min(abs(a), abs(b))
+    if big < STILL:
+        return "still", math.nan, 0.0
+    phase = math.degrees(float(np.angle(b / a))) if small >= STILL else math.nan
+    if small / big < ONE_LEG:
+        return "one leg", phase, float(small / big)
+    return ("in phase" if (b * np.conj(a)).real > 0 else "opposite"), phase, float(small / big)
+
+
+def _mode(
+    s: complex, r: np.ndarray, c: complex, lin: Linearization, pair: Any, base: Sequence[int]
+) -> Mode:
+    n = len(lin.coords)
+    u = r[:n]
+    scale = u[int(np.argmax(np.abs(u)))]
+    u = u / scale
+    pairs = 2.0 if s.imag > 0 else 1.0
+    energy = (np.conj(u) * (lin.mass @ u)).real
+    legs, phase, ratio = ("", math.nan, math.nan) if pair is None else _legs(u, *pair)
+    mag = float(abs(s))
+    return Mode(
+        eigenvalue=complex(s),
+        natural_frequency_hz=mag / (2 * math.pi),
+        damped_frequency_hz=max(float(s.imag), 0.0) / (2 * math.pi),
+        damping_ratio=float(-s.real) / mag if mag > 0 else math.nan,
+        decay_rate=float(-s.real),
+        shape=tuple(complex(z) for z in u),
+        legs=legs,
+        leg_phase_deg=phase,
+        leg_ratio=ratio,
+        base_share=float(sum(energy[i] for i in base) / energy.sum()),
+        initial_amplitude=pairs * float(abs(c * scale)),
+    )
+
+
+def normal_modes(
+    chain: Chain,
+    forces: Sequence[Force] = (),
+    *,
+    q: npt.ArrayLike | None = None,
+    model_forces: bool = True,
+    pair: tuple[str, str] | None = None,
+    base: Sequence[str] | None = None,
+    q0: npt.ArrayLike | None = None,
+    v0: npt.ArrayLike | None = None,
+    settle: bool = False,
+) -> ModeAnalysis:
+    """Return the normal modes of the chain about ``q`` at rest (see the module notes).
+
+    Args:
+        chain: A planar chain.
+        forces: Further forces (relays are left out of the linearization).
+        q: (n,) paper configuration of the equilibrium (default zero).
+        model_forces: Include the model file's dampers, springs and straps.
+        pair: The legs' paper coordinates (default: `legs_and_base`).
+        base: The base's paper coordinates (default: `legs_and_base`).
+        q0: (n,) initial paper configuration to project (m, rad), or None.
+        v0: (n,) initial paper velocities (default zero when ``q0`` is given).
+        settle: Linearize at the `equilibrium` nearest ``q`` instead of ``q`` itself.
+
+    Raises:
+        ParameterError: A coordinate name the chain does not have, or a bad shape.
+    """
+    if settle:
+        q = equilibrium(chain, forces, q=q, model_forces=model_forces)
+    lin = linearize(chain, forces, q=q, model_forces=model_forces)
+    n = len(lin.coords)
+    default_pair, default_base = legs_and_base(chain)
+    pair = default_pair if pair is None else (pair[0], pair[1])
+    base = default_base if base is None else tuple(base)
+    unknown = [c for c in (*(pair or ()), *base) if c not in lin.coords]
+    if unknown:
+        raise ParameterError(
+            f"{chain.name} has no coordinate {unknown[0]!r}; accepted: {', '.join(lin.coords)}"
+        )
+    A = np.block(
+        [
+            [np.zeros((n, n)), np.eye(n)],
+            [-np.linalg.solve(lin.mass, lin.stiffness), -np.linalg.solve(lin.mass, lin.damping)],
+        ]
+    )
+    s, R = scipy.linalg.eig(A)
+    x0 = _initial(q0, v0, lin)
+    c = np.zeros(2 * n, dtype=complex) if x0 is None else np.linalg.solve(R, x0)
+    idx = None if pair is None else (lin.coords.index(pair[0]), lin.coords.index(pair[1]))
+    base_idx = [lin.coords.index(name) for name in base]
+    modes = [
+        _mode(s[j], R[:, j], c[j], lin, idx, base_idx)
+        for j in range(2 * n)
+        if s[j].imag >= 0.0  # LAPACK returns a real eigenvalue of a real matrix exactly real
+    ]
+    modes.sort(key=lambda m: (m.natural_frequency_hz, m.decay_rate))
+    w2 = scipy.linalg.eigh((lin.stiffness + lin.stiffness.T) / 2, lin.mass, eigvals_only=True)
+    return ModeAnalysis(
+        chain=chain.name,
+        linearization=lin,
+        modes=tuple(modes),
+        undamped_frequencies_hz=tuple(
+            math.sqrt(w) / (2 * math.pi) if w >= 0 else math.nan for w in w2
+        ),
+        pair=pair,
+        base=base,
+        q0=None if x0 is None else x0[:n] + lin.q,
+        v0=None if x0 is None else x0[n:],
+        eigenvalues=s,
+        eigenvectors=R,
+        coefficients=c,
+    )
+
+
+def _initial(
+    q0: npt.ArrayLike | None, v0: npt.ArrayLike | None, lin: Linearization
+) -> np.ndarray | None:
+    if q0 is None and v0 is None:
+        return None
+    n = len(lin.coords)
+    q = lin.q if q0 is None else np.asarray(q0, dtype=float)
+    v = np.zeros(n) if v0 is None else np.asarray(v0, dtype=float)
+    if q.shape != (n,) or v.shape != (n,):
+        raise ParameterError(
+            f"q0, v0 have shapes {q.shape}, {v.shape}; accepted: ({n},) paper coordinates"
+        )
+    return np.concatenate([q - lin.q, v])

@@ -1,0 +1,154 @@
+"""``exochain modes``: the normal modes of a scenario's or a model's chain at rest."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+from typing import Any
+
+from exochain._io import json_bytes, make_folder, write_files
+from exochain.analysis.modes import ModeAnalysis, normal_modes
+from exochain.chain import Chain
+from exochain.cli.options import TRUST_HELP, assignments, parse_params
+from exochain.errors import ExochainError, ScenarioError
+from exochain.forces import Force, Spring, ViscousDamping
+from exochain.models import BUILTIN_MODELS
+from exochain.models.loading import load_model
+from exochain.scenarios.scenario import Scenario, load_scenario
+from exochain.scenarios.scenario_run import load_chain
+from exochain.scenarios.sweep import resolve
+
+NAME = "modes"
+HELP = "normal modes of a scenario's or a model's chain at rest (frequencies, damping, legs)"
+DESCRIPTION: str | None = (
+    "Linearize the chain at rest (relays left out), solve M s^2 + D s + K = 0 and print each "
+    "mode: frequency, damping ratio, decay rate, how the legs move, the base's share of its "
+    "kinetic energy and (for a scenario) the initial state's amplitude in it now and at --at. "
+    "With --out, write modes.json."
+)
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    """Add the source, parameter and output options."""
+    parser.add_argument("source", metavar="SCENARIO_OR_MODEL", help="fig4, model1, a .toml ...")
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="a model parameter, or for a scenario a force symbol (c_x, k1, ...)",
+    )
+    parser.add_argument(
+        "--q", action="append", default=[], metavar="C=V", help="the configuration (default 0)"
+    )
+    parser.add_argument(
+        "--settle", action="store_true", help="at the equilibrium nearest --q (springs sag)"
+    )
+    parser.add_argument("--at", type=float, help="amplitudes after this time, s (default t_end)")
+    parser.add_argument("--trust-xacro", action="store_true", help=TRUST_HELP)
+    parser.add_argument("--out", help="output folder for modes.json")
+
+
+def handle(args: argparse.Namespace) -> int:
+    """Analyse the chain, print the table and write ``modes.json``."""
+    params = parse_params(args.set)
+    initial: dict[str, Any] = {}
+    pair = None
+    at = args.at
+    if _is_model(args.source):
+        chain = load_model(args.source, trusted=args.trust_xacro, **params)
+        forces: list[Force] = []
+        include_model = True
+    else:
+        scenario = _with_params(load_scenario(args.source), params)
+        chain = load_chain(scenario)
+        forces = [
+            ViscousDamping(list(scenario.damping), coords="paper"),
+            Spring(list(scenario.stiffness), coords="paper"),
+        ]
+        include_model = False
+        initial = {"q0": list(scenario.q0), "v0": list(scenario.v0)}
+        pair = scenario.pair
+        at = scenario.t_end if at is None else at
+    q = _configuration(chain, assignments("--q", args.q))
+    analysis = normal_modes(
+        chain, forces, q=q, model_forces=include_model, pair=pair, settle=args.settle, **initial
+    )
+    _report(analysis, at)
+    if args.out is not None:
+        summary = {**analysis.to_dict(), "at": at}
+        if at is not None:
+            summary["amplitudes_at"] = [m.amplitude(at) for m in analysis.modes]
+        files = write_files(make_folder(args.out), {"modes.json": json_bytes(summary)})
+        print(f"wrote modes: {files['modes.json']}")
+    return 0
+
+
+def _is_model(source: str) -> bool:
+    return source in BUILTIN_MODELS or source.endswith((".urdf", ".xacro"))
+
+
+def _with_params(scenario: Scenario, params: dict[str, Any]) -> Scenario:
+    """The scenario with ``--set`` applied: model parameters and force entries by symbol."""
+    model = dict(scenario.params)
+    vectors = {kind: list(scenario.force_vector(kind)) for kind in ("relay", "damping")}
+    vectors["stiffness"] = list(scenario.stiffness)
+    changes: dict[str, Any] = {}
+    for name, value in params.items():
+        if not isinstance(value, float):
+            raise ScenarioError(f"--set {name}={value}: accepted: a number")
+        if name in model:
+            model[name] = value
+            continue
+        for kind, index in resolve(scenario, name):
+            if kind not in vectors:
+                raise ScenarioError(f"--set {name}: accepted: a model parameter or force symbol")
+            vectors[kind][index] = value
+    changes = {kind: tuple(values) for kind, values in vectors.items()}
+    return dataclasses.replace(scenario, params=model, **changes)
+
+
+def _configuration(chain: Chain, values: dict[str, float]) -> list[float] | None:
+    if not values:
+        return None
+    names = chain.paper.names
+    unknown = sorted(set(values) - set(names))
+    if unknown:
+        raise ExochainError(
+            f"--q {unknown[0]}: {chain.name} has no such coordinate; accepted: {', '.join(names)}"
+        )
+    return [values.get(name, 0.0) for name in names]
+
+
+def _number(value: float, spec: str) -> str:
+    return "-" if math.isnan(value) else format(value, spec)
+
+
+def _report(analysis: ModeAnalysis, at: float | None) -> None:
+    lin = analysis.linearization
+    pair = ", ".join(analysis.pair) if analysis.pair else "-"
+    at_q = ", ".join(f"{name}={value:.4g}" for name, value in zip(lin.coords, lin.q, strict=True))
+    print(f"{analysis.chain}: {len(lin.coords)} DOF at {at_q}; legs {pair}")
+    if lin.residual > 1e-9:
+        print(
+            f"note: not an equilibrium (force {lin.residual:.3g} left at rest): the modes of "
+            "the tangent system; --settle finds the equilibrium"
+        )
+    projected = analysis.q0 is not None
+    header = f"{'mode':>4} {'f Hz':>8} {'f_d Hz':>8} {'zeta':>8} {'decay 1/s':>10} "
+    header += f"{'legs':>9} {'base':>6}"
+    if projected:
+        header += f" {'amp0':>9}" + (f" {f'amp({at:g}s)':>11}" if at is not None else "")
+    print(header)
+    for index, mode in enumerate(analysis.modes):
+        row = f"{index:>4} {mode.natural_frequency_hz:>8.4f} {mode.damped_frequency_hz:>8.4f} "
+        row += f"{_number(mode.damping_ratio, '.4f'):>8} {mode.decay_rate:>10.4f} "
+        row += f"{mode.legs or '-':>9} {mode.base_share:>6.3f}"
+        if projected:
+            row += f" {mode.initial_amplitude:>9.3g}"
+            if at is not None:
+                row += f" {mode.amplitude(at):>11.3g}"
+        print(row)
+    if analysis.slowest is not None:
+        print(f"slowest-decaying excited mode: {analysis.slowest}")
