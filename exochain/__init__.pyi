@@ -4,6 +4,7 @@ The public API, imported on first use (`lazy_loader` reads this stub): ``import 
 the command line start without loading Pinocchio, matplotlib or meshcat until they are needed.
 """
 
+from .analysis.modes import Mode, ModeAnalysis, normal_modes
 from .analysis.sync import SyncMode, SyncResult, analyze
 from .chain import Chain
 from .coordinates import PaperCoordinates
@@ -50,6 +51,8 @@ __all__ = [
     "Force",
     "Integrator",
     "MatrixForm",
+    "Mode",
+    "ModeAnalysis",
     "ModelError",
     "OutputError",
     "PaperCoordinates",
@@ -83,6 +86,7 @@ __all__ = [
     "mass_matrix",
     "matrix_form",
     "model_forces",
+    "normal_modes",
     "run_scenario",
     "simulate",
     "simulate_batch",

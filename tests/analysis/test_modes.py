@@ -146,3 +146,15 @@ def test_cli_bad_input_is_one_line(
     err = capsys.readouterr().err
     assert err.startswith("exochain: error: ") and fragment in err
     assert err.count("\n") == 1
+
+
+def test_settle_finds_the_vertical_spring_sag_of_model3() -> None:
+    # y is positive downward: c_y y = (m0 + m1 + m2) g at rest.
+    chain = exochain.load_model("model3", c_x=300.0, c_y=20000.0, c_phi=100.0)
+    analysis = normal_modes(chain, settle=True)
+    weight = sum(inertia.mass for inertia in chain.model.inertias) * chain.g
+    assert analysis.linearization.q[1] == pytest.approx(weight / 20000.0, rel=1e-9)
+    assert analysis.linearization.residual < 1e-9
+    assert analysis.base == ("x", "y", "phi")
+    unsettled = normal_modes(chain)
+    assert unsettled.linearization.residual == pytest.approx(weight, rel=1e-9)
