@@ -90,22 +90,31 @@ def _is_model(source: str) -> bool:
 
 
 def _with_params(scenario: Scenario, params: dict[str, Any]) -> Scenario:
-    """The scenario with ``--set`` applied: model parameters and force entries by symbol."""
+    """The scenario with ``--set`` applied: model parameters, force symbols, initial values.
+
+    A name is a model parameter (``m0``, ``l1``), else anything a sweep axis names (``c_x``,
+    ``k1``, ``damping.phi1``, ``phi1`` for its initial value, ``v0.phi2``).
+    """
     model = dict(scenario.params)
-    vectors = {kind: list(scenario.force_vector(kind)) for kind in ("relay", "damping")}
-    vectors["stiffness"] = list(scenario.stiffness)
-    changes: dict[str, Any] = {}
+    kinds = ("relay", "damping", "stiffness", "q0", "v0")
+    vectors = {kind: list(getattr(scenario, kind)) for kind in kinds}
     for name, value in params.items():
         if not isinstance(value, float):
             raise ScenarioError(f"--set {name}={value}: accepted: a number")
         if name in model:
             model[name] = value
             continue
-        for kind, index in resolve(scenario, name):
-            if kind not in vectors:
-                raise ScenarioError(f"--set {name}: accepted: a model parameter or force symbol")
+        try:
+            targets = resolve(scenario, name)
+        except ScenarioError:
+            raise ScenarioError(
+                f"--set {name}: unknown for {scenario.name}; accepted: a model parameter "
+                f"({', '.join(sorted(model))}), a force symbol (c_x, k1, ...), a coordinate's "
+                "initial value (phi1, v0.phi1) or KIND.COORD"
+            ) from None
+        for kind, index in targets:
             vectors[kind][index] = value
-    changes = {kind: tuple(values) for kind, values in vectors.items()}
+    changes: dict[str, Any] = {kind: tuple(values) for kind, values in vectors.items()}
     return dataclasses.replace(scenario, params=model, **changes)
 
 
