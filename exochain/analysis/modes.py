@@ -37,6 +37,7 @@ from exochain.forces import Force
 
 STILL = 1e-9  # a leg component below this (the largest component is 1) does not move
 ONE_LEG = 0.1  # smaller over larger leg modulus below this: "one leg"
+DEFECTIVE = 1e10  # condition number of the eigenvectors above which they are not a basis
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -253,7 +254,8 @@ def normal_modes(
         settle: Linearize at the `equilibrium` nearest ``q`` instead of ``q`` itself.
 
     Raises:
-        ParameterError: A coordinate name the chain does not have, or a bad shape.
+        ParameterError: A coordinate name the chain does not have, a bad shape, or an initial
+            state to project on defective modes (a free coordinate: a double zero eigenvalue).
     """
     if settle:
         q = equilibrium(chain, forces, q=q, model_forces=model_forces)
@@ -275,7 +277,7 @@ def normal_modes(
     )
     s, R = scipy.linalg.eig(A)
     x0 = _initial(q0, v0, lin)
-    c = np.zeros(2 * n, dtype=complex) if x0 is None else np.linalg.solve(R, x0)
+    c = np.zeros(2 * n, dtype=complex) if x0 is None else _project(R, x0)
     idx = None if pair is None else (lin.coords.index(pair[0]), lin.coords.index(pair[1]))
     base_idx = [lin.coords.index(name) for name in base]
     modes = [
@@ -300,6 +302,16 @@ def normal_modes(
         eigenvectors=R,
         coefficients=c,
     )
+
+
+def _project(R: np.ndarray, x0: np.ndarray) -> np.ndarray:
+    if np.linalg.cond(R) > DEFECTIVE:
+        raise ParameterError(
+            "the linearized chain has a repeated eigenvalue without enough modes (a coordinate "
+            "with neither spring nor damper, e.g. a free base: c_x = k0 = 0); an initial state "
+            "has no projection on its modes: give that coordinate a spring or a damper"
+        )
+    return np.linalg.solve(R, x0)
 
 
 def _initial(

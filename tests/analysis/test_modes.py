@@ -133,7 +133,8 @@ def test_cli_sets_scenario_and_model_parameters(capsys: pytest.CaptureFixture[st
 @pytest.mark.parametrize(
     ("argv", "fragment"),
     [
-        (["modes", "fig99"], "unknown scenario 'fig99'"),
+        (["modes", "fig99"], "'fig99' is neither a scenario (fig2, fig3"),
+        (["modes", "missing.toml"], "scenario file 'missing.toml' not found"),
         (["modes", "model7.urdf"], "not found"),
         (["modes", "fig4", "--set", "nope=1"], "unknown"),
         (["modes", "fig4", "--q", "phi9=1"], "phi9"),
@@ -158,3 +159,12 @@ def test_settle_finds_the_vertical_spring_sag_of_model3() -> None:
     assert analysis.base == ("x", "y", "phi")
     unsettled = normal_modes(chain)
     assert unsettled.linearization.residual == pytest.approx(weight, rel=1e-9)
+
+
+def test_a_free_base_has_modes_but_no_projection() -> None:
+    # c_x = k0 = 0: the base's s = 0 is a double root with one eigenvector.
+    chain = exochain.load_model("model1")
+    analysis = normal_modes(chain)
+    assert [m.natural_frequency_hz for m in analysis.modes][:2] == pytest.approx([0.0, 0.0])
+    with pytest.raises(exochain.ParameterError, match="free base"):
+        normal_modes(chain, q0=[0.0, 0.1, -0.1])

@@ -15,7 +15,7 @@ from exochain.errors import ExochainError, ScenarioError
 from exochain.forces import Force, Spring, ViscousDamping
 from exochain.models import BUILTIN_MODELS
 from exochain.models.loading import load_model
-from exochain.scenarios.scenario import Scenario, load_scenario
+from exochain.scenarios.scenario import Scenario, available_scenarios, load_scenario
 from exochain.scenarios.scenario_run import load_chain
 from exochain.scenarios.sweep import resolve
 
@@ -61,7 +61,7 @@ def handle(args: argparse.Namespace) -> int:
         forces: list[Force] = []
         include_model = True
     else:
-        scenario = _with_params(load_scenario(args.source), params)
+        scenario = _with_params(_scenario(args.source), params)
         chain = load_chain(scenario)
         forces = [
             ViscousDamping(list(scenario.damping), coords="paper"),
@@ -87,6 +87,18 @@ def handle(args: argparse.Namespace) -> int:
 
 def _is_model(source: str) -> bool:
     return source in BUILTIN_MODELS or source.endswith((".urdf", ".xacro"))
+
+
+def _scenario(source: str) -> Scenario:
+    try:
+        return load_scenario(source)
+    except ScenarioError as exc:
+        if source.endswith(".toml") or "/" in source:
+            raise
+        raise ScenarioError(
+            f"{source!r} is neither a scenario ({', '.join(available_scenarios())}) nor a model "
+            f"({', '.join(BUILTIN_MODELS)}, a .urdf or .urdf.xacro path)"
+        ) from exc
 
 
 def _with_params(scenario: Scenario, params: dict[str, Any]) -> Scenario:
