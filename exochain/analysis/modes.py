@@ -174,20 +174,23 @@ def _plain(value: float) -> float | None:
 def legs_and_base(chain: Chain) -> tuple[tuple[str, str] | None, tuple[str, ...]]:
     """Return the default legs and base: the first joint with two child joints is the hub.
 
-    The legs are the hub's first two children, the base the hub and its ancestors (model 1
-    and 2: ``x``; model 3: ``x, y, phi``). Without a hub: no legs, no base.
+    The legs are the hub's first two children that are not exoskeleton segments, the base the
+    hub and its ancestors (model 1 and 2: ``x``; model 3: ``x, y, phi``). Without a hub: no
+    legs, no base.
     """
     model = chain.model
     names = chain.paper.names
+    exo = {pair.exo for pair in chain.exoskeleton.pairs}
     for joint in range(1, model.njoints):
         children = [j for j in range(1, model.njoints) if model.parents[j] == joint]
+        legs = [names[model.idx_vs[j]] for j in children if names[model.idx_vs[j]] not in exo]
         if len(children) >= 2:
             base = []
             while joint > 0:
                 base.append(names[model.idx_vs[joint]])
                 joint = model.parents[joint]
-            legs = (names[model.idx_vs[children[0]]], names[model.idx_vs[children[1]]])
-            return legs, tuple(reversed(base))
+            pair = (legs[0], legs[1]) if len(legs) >= 2 else None
+            return pair, tuple(reversed(base))
     return None, ()
 
 

@@ -113,6 +113,12 @@ def test_model2_pairs_the_thighs() -> None:
     assert len(analysis.modes) == 5
 
 
+def test_an_exoskeleton_pairs_the_human_thighs() -> None:
+    analysis = normal_modes(exochain.load_model("exo_strapped", c_x=300.0))
+    assert analysis.pair == ("phi1", "phi3")
+    assert len(analysis.modes) == 9
+
+
 def test_cli_writes_modes_json_and_prints_the_table(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
