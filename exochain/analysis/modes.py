@@ -131,8 +131,14 @@ class ModeAnalysis:
 
     @property
     def slowest(self) -> int | None:
-        """Index of the excited mode that decays slowest (None without an initial state)."""
-        excited = [i for i, m in enumerate(self.modes) if m.initial_amplitude > 0.0]
+        """Index of the excited mode that decays slowest (None without an initial state).
+
+        Excited: an initial amplitude above 1e-9 of the largest (not rounding's).
+        """
+        largest = max((m.initial_amplitude for m in self.modes), default=0.0)
+        excited = [
+            i for i, m in enumerate(self.modes) if m.initial_amplitude > 1e-9 * largest > 0.0
+        ]
         return min(excited, key=lambda i: self.modes[i].decay_rate) if excited else None
 
     def response(self, t: npt.ArrayLike) -> tuple[np.ndarray, np.ndarray]:
