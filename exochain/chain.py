@@ -46,7 +46,7 @@ class Chain:
         """A Pinocchio ``Data`` for this chain's own computations (not thread-safe)."""
         return self.model.createData()
 
-    @property
+    @functools.cached_property
     def joint_names(self) -> tuple[str, ...]:
         """The joint names in velocity order (Pinocchio's universe joint left out)."""
         return tuple(self.model.names[1:])

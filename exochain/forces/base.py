@@ -28,6 +28,23 @@ from exochain.errors import ParameterError
 
 # The (B, n) parameter arrays of a force before `Force.bind` fixes B and n.
 UNBOUND = np.empty((0, 0))
+# repr of small input arrays by (dtype, shape, bytes, print options): the run's ``meta`` lists
+# every force's repr, and NumPy's array printing costs ~0.1 ms an array per simulate call.
+_REPRS: dict[tuple, str] = {}
+
+
+def input_repr(value: object) -> str:
+    """Return ``repr(value)``, remembered for small NumPy arrays (their value decides it)."""
+    if not isinstance(value, np.ndarray) or value.size > 64 or value.dtype.hasobject:
+        return repr(value)
+    options = repr(np.get_printoptions())
+    key = (value.dtype.str, value.shape, value.tobytes(), options)
+    found = _REPRS.get(key)
+    if found is None:
+        if len(_REPRS) >= 512:
+            _REPRS.clear()
+        found = _REPRS[key] = repr(value)
+    return found
 
 
 @dataclass(frozen=True, eq=False)

@@ -8,7 +8,7 @@ import numpy as np
 import numpy.typing as npt
 
 from exochain.chain import Chain
-from exochain.forces.base import UNBOUND, Force, LinearDamping, per_coordinate
+from exochain.forces.base import UNBOUND, Force, LinearDamping, input_repr, per_coordinate
 
 
 class ViscousDamping(Force):
@@ -50,4 +50,4 @@ class ViscousDamping(Force):
         return LinearDamping(self.coefficients)
 
     def __repr__(self) -> str:
-        return f"ViscousDamping({self.coefficients_input!r}, coords={self.coords!r})"
+        return f"ViscousDamping({input_repr(self.coefficients_input)}, coords={self.coords!r})"

@@ -9,7 +9,7 @@ import numpy.typing as npt
 
 from exochain.chain import Chain
 from exochain.errors import ParameterError
-from exochain.forces.base import UNBOUND, Force, RelayLaw, per_coordinate
+from exochain.forces.base import UNBOUND, Force, RelayLaw, input_repr, per_coordinate
 
 SMOOTHINGS = (None, "tanh", "saturation")
 
@@ -76,4 +76,5 @@ class Relay(Force):
         return RelayLaw(self.gains, self.smoothing, self.eps)
 
     def __repr__(self) -> str:
-        return f"Relay({self.gains_input!r}, coords={self.coords!r}, smoothing={self.smoothing!r})"
+        gains = input_repr(self.gains_input)
+        return f"Relay({gains}, coords={self.coords!r}, smoothing={self.smoothing!r})"

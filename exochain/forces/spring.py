@@ -13,6 +13,7 @@ from exochain.forces.base import (
     Force,
     LinearSpring,
     broadcast_parameter,
+    input_repr,
     per_coordinate,
 )
 
@@ -68,4 +69,4 @@ class Spring(Force):
         return LinearSpring(self.stiffness, self.rest)
 
     def __repr__(self) -> str:
-        return f"Spring({self.stiffness_input!r}, coords={self.coords!r})"
+        return f"Spring({input_repr(self.stiffness_input)}, coords={self.coords!r})"

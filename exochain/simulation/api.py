@@ -79,8 +79,7 @@ def trajectory_from(
     kinetic = potential = None
     if energy:
         kinetic, potential = energies(system, q, v)
-    q_paper = chain.to_paper(chain.angles(q)) if chain.is_planar else None
-    v_paper = chain.to_paper(v) if chain.is_planar else None
+    q_paper, v_paper = _paper(chain, q, v)
     meta = {**meta, "diverged": diverged.tolist()}
 
     def pick(array: np.ndarray | None) -> np.ndarray | None:
@@ -100,6 +99,20 @@ def trajectory_from(
         paper_names=chain.paper.names if chain.is_planar else (),
         meta=meta,
     )
+
+
+def _paper(chain: Chain, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray | None, ...]:
+    """The paper coordinates of records (None, None for a non-planar chain).
+
+    Where ``T`` is the identity they are the joint arrays themselves (a `Trajectory`'s arrays
+    are read-only): no pass over the records, no fresh memory.
+    """
+    if not chain.is_planar:
+        return None, None
+    T = chain.paper.T
+    if chain.nq == chain.nv and np.array_equal(T, np.eye(chain.nv)):
+        return q, v
+    return chain.to_paper(chain.angles(q)), chain.to_paper(v)
 
 
 def _check_memory(options: SimulationOptions, *, batch: int, nq: int, nv: int) -> None:
