@@ -79,7 +79,9 @@ def trajectory_from(
     kinetic = potential = None
     if energy:
         kinetic, potential = energies(system, q, v)
-    q_paper, v_paper = _paper(chain, q, v)
+    q_paper, v_paper = records.q_paper, records.v_paper
+    if q_paper is None or v_paper is None:
+        q_paper, v_paper = _paper(chain, q, v)
     meta = {**meta, "diverged": diverged.tolist()}
 
     def pick(array: np.ndarray | None) -> np.ndarray | None:

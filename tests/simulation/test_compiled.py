@@ -161,11 +161,18 @@ def test_divergence_is_reported_at_the_same_step(
     assert messages[0] == messages[1]
 
 
-def test_diverged_members_are_marked_the_same() -> None:
-    chain = load_model("model1")
-    q0s = np.zeros((4, 3))
-    v0s = np.array([[0, 0.5, 0], [0, 30.0, 0], [0, 0, 0], [0, 0, -25.0]])
-    for relay in (Relay([0, 0.5, 0.5]), Relay([0, 0.5, 0.5], smoothing="saturation")):
+@pytest.mark.parametrize("name", ["model1", "model2"])  # T = I; T with knees on thighs
+def test_diverged_members_are_marked_the_same(name: str) -> None:
+    chain = load_model(name)
+    q0s = np.zeros((4, chain.nv))
+    v0s = np.zeros((4, chain.nv))
+    hips = [chain.joint_names.index(j) for j in ("hip_a", "hip_b")]
+    v0s[:, hips] = [[0.5, 0], [30.0, 0], [0, 0], [0, -25.0]]
+    gains = {"hip_a": 0.5, "hip_b": 0.5}
+    for relay in (
+        Relay(gains, coords="joint"),
+        Relay(gains, coords="joint", smoothing="saturation"),
+    ):
         general, compiled = _both(
             lambda relay=relay, **kw: simulate_batch(
                 chain,

@@ -32,7 +32,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-VERSION = "1"  # of the generated code's conventions: a change makes new keys
+VERSION = "2"  # of the generated code's conventions: a change makes new keys
 FLAGS = ("-O2", "-fPIC", "-shared", "-ffp-contract=off", "-fno-math-errno")
 OPENMP = "-fopenmp"
 _DOUBLE_P = ctypes.c_void_p
@@ -46,6 +46,7 @@ _ARGTYPES: list = [
     *[_DOUBLE_P] * 3,  # q0, v0, P
     ctypes.c_long,  # pstride
     *[_DOUBLE_P] * 8,  # lower, upper, Q, V, TAU, qf, vf, bad
+    *[_DOUBLE_P] * 2,  # PQ, PV: the paper records, or NULL
 ]
 
 

@@ -20,6 +20,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import numpy as np
+
 from exochain.simulation._compiled.tracer import Graph, Sym
 
 _C_UNARY = {"neg": "-{}", "sin": "sin({})", "cos": "cos({})", "tanh": "tanh({})", "sat": "sat({})"}
@@ -54,10 +56,27 @@ def _function(signature: str, lines: list[str]) -> str:
     return f"static inline void {signature} {{\n{body}\n}}\n"
 
 
+def _paper_lines(n: int, T: np.ndarray | None) -> list[str]:
+    """``p[i] = sum_j T[i, j] x[j]`` over the nonzero ``T[i, j]`` (+-1 as a sign)."""
+    if T is None:
+        return ["(void)x; (void)p;"]
+    lines = []
+    for i in range(n):
+        terms = []
+        for j in np.flatnonzero(T[i]):
+            c = float(T[i, j])
+            signs = {1.0: f"x[{j}]", -1.0: f"-x[{j}]"}
+            terms.append(signs.get(c, f"{_literal(c)} * x[{j}]"))
+        text = " + ".join(terms).replace("+ -", "- ") if terms else "0.0"
+        lines.append(f"p[{i}] = {text};")
+    return lines
+
+
 _DRIVER = r"""
 static long member(long steps, long every, double dt, const double *q0, const double *v0,
                    const double *P, const double *lower, const double *upper,
-                   double *Q, double *V, double *TAU, double *qf, double *vf)
+                   double *Q, double *V, double *TAU, double *qf, double *vf,
+                   double *PQ, double *PV)
 {
     double q[N], v[N], tau[N], a[N], s[NS1], r[NS1], ra[NS1];
     long next = 0, i, k;
@@ -85,6 +104,7 @@ static long member(long steps, long every, double dt, const double *q0, const do
         if (i == next) {
             for (k = 0; k < N; k++) { Q[k] = q[k]; V[k] = v[k]; TAU[k] = tau[k]; }
             Q += N; V += N; TAU += N;
+            if (PQ) { paper(q, PQ); paper(v, PV); PQ += N; PV += N; }
             next += every;
         }
         if (i == steps) break;
@@ -105,14 +125,15 @@ const char *exochain_key(void) { return KEY; }
 void exochain_run(long B, long steps, long every, long records, int threads, double dt,
                   const double *q0, const double *v0, const double *P, long pstride,
                   const double *lower, const double *upper, double *Q, double *V,
-                  double *TAU, double *qf, double *vf, long *bad)
+                  double *TAU, double *qf, double *vf, long *bad, double *PQ, double *PV)
 {
     long b;
 #pragma omp parallel for schedule(dynamic, 4) num_threads(threads) if (threads > 1 && B > 1)
     for (b = 0; b < B; b++) {
         long o = b * records * N;
         bad[b] = member(steps, every, dt, q0 + b * N, v0 + b * N, P + b * pstride,
-                        lower, upper, Q + o, V + o, TAU + o, qf + b * N, vf + b * N);
+                        lower, upper, Q + o, V + o, TAU + o, qf + b * N, vf + b * N,
+                        PQ ? PQ + o : 0, PV ? PV + o : 0);
     }
 }
 """
@@ -136,6 +157,7 @@ def run_source(
     aba: list[str],
     rates: tuple[Graph, Sequence[Sym]],
     gains: Sequence[int],
+    paper: np.ndarray | None = None,
 ) -> str:
     """Return the C source of a run, its key line ``#define KEY "{key}"`` left to fill.
 
@@ -146,6 +168,8 @@ def run_source(
         aba: The C lines of the accelerations ``a[k]`` (inputs ``q[k]``, ``v[k]``, ``tau[k]``).
         rates: The graph of the hard relays' rates (inputs ``x[k]``) and them.
         gains: The parameter index of each hard relay slot's gain.
+        paper: The chain's ``T`` if the records ``PQ``, ``PV`` take its paper coordinates
+            (``p = T x``, its nonzero terms in column order), else None (``paper`` unused).
     """
     graph, tau = forces
     parts = [
@@ -169,6 +193,7 @@ def run_source(
             ],
         ),
     ]
+    parts.append(_function("paper(const double *x, double *p)", _paper_lines(n, paper)))
     ns = len(gains)
     header = _HEADER.format(
         n=n, ns=ns, ns1=max(ns, 1), key="{key}", gains=", ".join(map(str, gains)) or "0"

@@ -33,17 +33,24 @@ _ABA: weakref.WeakKeyDictionary[Chain, tuple[Graph, list]] = weakref.WeakKeyDict
 _ABA_LINES: weakref.WeakKeyDictionary[Chain, list[str]] = weakref.WeakKeyDictionary()
 # Per chain: force signature -> (trace, source, function); a repeated run only builds its table.
 _RUNS: weakref.WeakKeyDictionary[Chain, dict[tuple, tuple]] = weakref.WeakKeyDictionary()
+_AXES: weakref.WeakKeyDictionary[Chain, bool] = weakref.WeakKeyDictionary()
 
 
 def supports(system: System) -> bool:
     """Whether the compiled path can run this system's semi-implicit steps (a compiler aside)."""
-    model = system.chain.model
     return (
         system.chain.nq == system.chain.nv
         and isinstance(system.aba, SingleAba | ParallelAba)
-        and joint_axes(model) is not None
+        and _joints_supported(system.chain)
         and laws(system) is not None
     )
+
+
+def _joints_supported(chain: Chain) -> bool:
+    found = _AXES.get(chain)
+    if found is None:
+        found = _AXES[chain] = joint_axes(chain.model) is not None
+    return found
 
 
 def traced_aba(chain: Chain) -> tuple[Graph, list]:
@@ -89,6 +96,7 @@ class CompiledStepper:
         self.table = table
         aba = system.aba
         self.threads = aba.threads if isinstance(aba, ParallelAba) else 1
+        self.writes_paper = paper_matrix(system.chain) is not None
 
     def run(
         self,
@@ -100,8 +108,11 @@ class CompiledStepper:
         record_every: int,
         guard: Guard,
         out: tuple[np.ndarray, np.ndarray, np.ndarray],
+        paper: tuple[np.ndarray, np.ndarray] | None = None,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Run ``steps`` steps from (B, n) states, recording into Q, V, TAU (B, records, n).
+
+        Where `writes_paper`, ``paper`` takes the records' paper coordinates (B, records, n).
 
         Returns:
             The final q, v (B, n) and each member's first diverged record index (``records``
@@ -121,10 +132,11 @@ class CompiledStepper:
         upper = np.ascontiguousarray(guard.upper, dtype=float)
         arrays = (q0, v0, table, lower, upper, Q, V, TAU, qf, vf, bad)
         assert all(a.flags.c_contiguous for a in arrays)
-        pointers = [a.ctypes.data for a in arrays]
+        assert (paper is not None) == self.writes_paper
+        pointers = [a.ctypes.data for a in (*arrays, *(paper or ()))]
         self.function(
             B, steps, record_every, records, self.threads, dt,
-            *pointers[:3], table.shape[1], *pointers[3:],
+            *pointers[:3], table.shape[1], *pointers[3:], *([None, None] if paper is None else []),
         )  # fmt: skip
         diverged = bad >= 0
         dead_from = np.full(B, records)
@@ -164,4 +176,15 @@ def _body(chain: Chain, forces: ForceTrace) -> str:
         aba=aba_lines(chain),
         rates=(forces.rates, [slot.rate for slot in forces.slots]),
         gains=[slot.gain for slot in forces.slots],
+        paper=paper_matrix(chain),
     )
+
+
+def paper_matrix(chain: Chain) -> np.ndarray | None:
+    """The chain's ``T`` if the compiled run records paper coordinates, else None.
+
+    None for a non-planar chain and for ``T = I`` (the paper records are the joint ones).
+    """
+    if not chain.is_planar or np.array_equal(chain.paper.T, np.eye(chain.nv)):
+        return None
+    return chain.paper.T

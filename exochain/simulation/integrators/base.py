@@ -36,6 +36,9 @@ class Records:
         tau: (B, n_t, nv) the generalized force at each recorded state.
         work: (B, n_t) work of the non-conservative forces, J, or None (not integrated).
         diverged_from: (B,) the first record index of each diverged member (n_t for none).
+        q_paper: (B, n_t, nv) paper coordinates, where the path records them (the compiled
+            path), else None (`Trajectory` maps ``q``).
+        v_paper: (B, n_t, nv) paper velocities, likewise.
     """
 
     t: np.ndarray
@@ -44,6 +47,8 @@ class Records:
     tau: np.ndarray
     work: np.ndarray | None
     diverged_from: np.ndarray
+    q_paper: np.ndarray | None = None
+    v_paper: np.ndarray | None = None
 
     @classmethod
     def allocate(
@@ -66,8 +71,9 @@ class Records:
         for member in np.flatnonzero(dead):
             start = int(self.diverged_from[member])
             self.q[member, start:] = self.v[member, start:] = self.tau[member, start:] = np.nan
-            if self.work is not None:
-                self.work[member, start:] = np.nan
+            for array in (self.work, self.q_paper, self.v_paper):
+                if array is not None:
+                    array[member, start:] = np.nan
         return dead
 
 

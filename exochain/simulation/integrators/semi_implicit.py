@@ -46,6 +46,10 @@ class SemiImplicitEuler(FixedStep):
         if stepper is None:
             return super().run(run, q, v)
         options, records = run.options, run.records
+        paper = None
+        if stepper.writes_paper:
+            paper = (np.empty_like(records.v), np.empty_like(records.v))
+            records.q_paper, records.v_paper = paper
         _, _, dead_from = stepper.run(
             q,
             v,
@@ -54,6 +58,7 @@ class SemiImplicitEuler(FixedStep):
             record_every=options.record_every,
             guard=run.guard,
             out=(records.q, records.v, records.tau),
+            paper=paper,
         )
         records.diverged_from[:] = dead_from
         return "compiled"
