@@ -1,8 +1,10 @@
-"""Where a single trajectory's step goes, before (general loop) and after (fast path).
+"""Where a single trajectory's step goes: before (general loop), after (fused fast path), compiled.
 
 Each part is timed alone, many calls on one fixed state, the way the loop calls it; the loop's
 own Python overhead (indexing, recording, the step call) is the rest of the measured step.
 Every figure is the minimum of its repetitions (the least disturbed), so that the parts add up.
+The compiled path is one C call per run: its column splits the whole ``simulate`` call into that
+call (into fresh records, as ``simulate`` allocates them) and the Python around it.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ import numpy as np
 import pinocchio as pin
 
 from benchmarks import _engines, _models, _timing
+from exochain.simulation._compiled import stepper as _compiled
 from exochain.simulation._fast import fused as _fused
 from exochain.simulation._fast import stepper as _fastpath
 from exochain.simulation.guard import Guard
@@ -86,13 +89,23 @@ def breakdown(name: str, *, steps: int, calls: int, repeats: int) -> dict[str, o
             blocks = _fastpath.BLOCK if "per block" in label else 1
             divisors[f"{when}: {label}"] = calls * blocks
     methods["before: step"] = lambda: _engines.exo_general(case, q0, v0, steps)
-    methods["after: step"] = lambda: _engines.exo_single(case, q0, v0, steps)
-    divisors["before: step"] = divisors["after: step"] = steps
+    methods["after: step"] = lambda: _engines.exo_single(
+        case, q0, v0, steps, integrator=_engines.FUSED
+    )
+    methods["compiled: step"] = lambda: _engines.exo_single(case, q0, v0, steps)
+    methods["compiled: C run"] = _c_run(system, guard, q0s, v0s, steps)
+    for key in ("before: step", "after: step", "compiled: step", "compiled: C run"):
+        divisors[key] = steps
     # Interleaved, so that every part samples the same moments of the machine; the minimum.
     times = _timing.interleaved(methods, repeats=repeats)
     per_step = {k: min(t) / divisors[k] for k, t in times.items()}
     before = {k.removeprefix("before: "): t for k, t in per_step.items() if k.startswith("before")}
     after = {k.removeprefix("after: "): t for k, t in per_step.items() if k.startswith("after")}
+    c_run, c_step = per_step["compiled: C run"], per_step["compiled: step"]
+    compiled = {
+        "C run (one call: forces, ABA, step, guard, records)": c_run,
+        "Python around it (checks, binding, Trajectory)": c_step - c_run,
+    }
     accelerations = before.pop("System.accelerations")
     before = {
         "forces (System.generalized_force)": before["forces (System.generalized_force)"],
@@ -116,5 +129,22 @@ def breakdown(name: str, *, steps: int, calls: int, repeats: int) -> dict[str, o
         "unit": "us/step",
         "before": {k: t * us for k, t in before.items()} | {"step": step_before * us},
         "after": {k: t * us for k, t in after.items()} | {"step": step_after * us},
+        "compiled": {k: t * us for k, t in compiled.items()} | {"step": c_step * us},
         "fast path source": _fastpath.FastStepper(system, dt).source,
     }
+
+
+def _c_run(system: System, guard: Guard, q: np.ndarray, v: np.ndarray, steps: int):
+    """The compiled path's C call alone, into fresh records (None without a compiler)."""
+    stepper = _compiled.compiled_stepper(system)
+    if stepper is None:
+        return lambda: None
+    n, dt = system.chain.nv, _models.DT
+
+    def run() -> None:
+        out = tuple(np.empty((1, steps + 1, n)) for _ in range(3))
+        paper = (np.empty((1, steps + 1, n)), np.empty((1, steps + 1, n)))
+        paper_out = paper if stepper.writes_paper else None
+        stepper.run(q, v, dt=dt, steps=steps, record_every=1, guard=guard, out=out, paper=paper_out)
+
+    return run

@@ -21,7 +21,8 @@ if str(ROOT) not in sys.path:  # run as a script: make `benchmarks` and `tests` 
 
 from benchmarks import _engines, _machine, _paper_way, _profile  # noqa: E402
 
-MODELS = ("model1", "model2")
+MODELS = ("model1", "model2", "human")  # human: human.urdf reduced to hips and knees
+PAPER_MODELS = ("model1", "model2")  # the paper's way and the breakdown: the paper's models
 TARGETS = {
     "batch": "exochain batch >= 20x (model 1; 10x others) faster per trajectory-step than rollout",
     "single": "exochain single trajectory >= 5x faster than MuJoCo rollout",
@@ -103,13 +104,17 @@ def markdown(report: dict) -> str:
     for entry in report["results"]["single"]:
         for what, value in entry.get("compile", {}).items():
             lines.append(f"| {what} | {entry['model']} | {value:.3g} |")
-    lines += ["", "| step breakdown (us/step) | model | before | after |", "|---|---|---|---|"]
+    lines += [
+        "",
+        "| step breakdown (us/step) | model | before (general loop) | after (fused path) "
+        "| compiled path |",
+        "|---|---|---|---|---|",
+    ]
     for entry in report["results"]["profile"]:
-        before, after = list(entry["before"].items()), list(entry["after"].items())
-        for i in range(max(len(before), len(after))):
-            b = f"{before[i][0]}: {before[i][1]:.2f}" if i < len(before) else ""
-            a = f"{after[i][0]}: {after[i][1]:.2f}" if i < len(after) else ""
-            lines.append(f"| | {entry['model']} | {b} | {a} |")
+        columns = [list(entry[k].items()) for k in ("before", "after", "compiled")]
+        for i in range(max(map(len, columns))):
+            cells = [f"{c[i][0]}: {c[i][1]:.3g}" if i < len(c) else "" for c in columns]
+            lines.append(f"| | {entry['model']} | {' | '.join(cells)} |")
     return "\n".join(lines)
 
 
@@ -178,6 +183,8 @@ def main(argv: list[str] | None = None) -> int:
                 repeats=sizes["batch_repeats"],
             )
         )
+        if name not in PAPER_MODELS:
+            continue
         section(f"paper's way {name}")
         report["results"]["paper"].append(
             _paper_way.paper_way(name, repeats=sizes["paper_repeats"])
