@@ -3,9 +3,10 @@
 Each subcommand is a module of `exochain.cli.commands` (its parser options and its handler);
 `exochain.cli.commands.COMMANDS` lists them once, in the order ``exochain --help`` shows.
 `main` imports them itself, inside its error handling, so that Ctrl-C while the heavy
-libraries load ends with one line and exit code 130, never a traceback; its own SIGINT handler
-remembers a Ctrl-C that a library swallows while it loads (trimesh, which
-``pinocchio.visualize`` imports, catches ``BaseException`` around its imports).
+libraries load ends with one line and exit code 130, never a traceback. While they load, its
+SIGINT handler only takes note (an exception raised inside a library's import can be swallowed
+— trimesh, which ``pinocchio.visualize`` imports, catches ``BaseException`` — or leave that
+library half-imported); the interrupt is honoured as soon as loading is done.
 """
 
 from __future__ import annotations
@@ -52,14 +53,16 @@ def parser(commands: Sequence[Command]) -> argparse.ArgumentParser:
 
 
 class _Interrupts:
-    """A SIGINT handler that raises KeyboardInterrupt and remembers that it did."""
+    """A SIGINT handler that counts, and raises KeyboardInterrupt once ``raising`` is set."""
 
     def __init__(self) -> None:
         self.count = 0
+        self.raising = False
 
     def __call__(self, signum: int, frame: FrameType | None) -> None:
         self.count += 1
-        raise KeyboardInterrupt
+        if self.raising:
+            raise KeyboardInterrupt
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -70,7 +73,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         from exochain.cli.commands import COMMANDS
 
-        if interrupts.count:  # swallowed by a library while it loaded
+        interrupts.raising = True
+        if interrupts.count:  # Ctrl-C while the libraries loaded
             raise KeyboardInterrupt
         args = parser(COMMANDS).parse_args(argv)
         handle: Callable[[argparse.Namespace], int] = args.handle
