@@ -28,5 +28,12 @@ def test_quick_benchmark_run_writes_its_report(tmp_path: Path, capsys) -> None:
                     assert value < 1e-10, what
     for entry in report["results"]["paper"]:
         assert entry["sympy + scipy DOP853 at rtol 1e-9, max error vs reference"] < 1e-7
-    assert len(report["targets"]) == 6
+    rows = sorted((row["target"].split()[1], row["model"]) for row in report["targets"])
+    # Batch and single runs on the paper's two models and the human legs, the paper's way on two.
+    expected = [
+        *(("batch", m) for m in ("human", "model1", "model2")),
+        *(("faster", m) for m in ("model1", "model2")),
+        *(("single", m) for m in ("human", "model1", "model2")),
+    ]
+    assert rows == expected
     assert "| target | model | ratio | met |" in capsys.readouterr().out
