@@ -344,18 +344,21 @@ def outcomes(
 ) -> dict[str, BaseException | None]:
     """Run the selected cases once, concurrently; the tests then report them one by one."""
 
-    def attempt(name: str) -> BaseException | None:
-        try:
-            run_hostile(CASES[name], tmp_path_factory.mktemp("hostile"), isolated=True)
-        except BaseException as exc:  # reported by the case's own test
-            return exc
-        return None
-
     names = sorted(
         item.callspec.params["name"]
         for item in request.session.items
         if item.module is sys.modules[__name__] and hasattr(item, "callspec")
     )
+    # Made here, one after the other: pytest's mktemp is not safe from several threads.
+    folders = {name: tmp_path_factory.mktemp("hostile") for name in names}
+
+    def attempt(name: str) -> BaseException | None:
+        try:
+            run_hostile(CASES[name], folders[name], isolated=True)
+        except BaseException as exc:  # reported by the case's own test
+            return exc
+        return None
+
     with ThreadPoolExecutor(max_workers=max(2, os.cpu_count() or 2)) as pool:
         return dict(zip(names, pool.map(attempt, names), strict=True))
 
