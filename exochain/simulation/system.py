@@ -109,6 +109,11 @@ class System:
         self.T = chain.paper.T if any(f.coords == "paper" for f in self.forces) else None
         self.aba = aba
         self.hard_relays = self._hard_relays()
+        # The linear dampers, which an implicit-damping step leaves out of the force: asked
+        # once here, not at every step (`damping_matrix` builds a (B, n, n) array).
+        self.dampers = frozenset(
+            i for i, force in enumerate(self.forces) if force.damping_matrix() is not None
+        )
 
     def _hard_relays(self) -> list[HardRelay]:
         hard = []
@@ -169,7 +174,7 @@ class System:
                 r.index: r.gains * s for r, s in zip(self.hard_relays, relay_signs, strict=True)
             }
         for index, force in enumerate(self.forces):
-            if implicit_damping and force.damping_matrix() is not None:
+            if implicit_damping and index in self.dampers:
                 continue
             own_q, own_v = (q, v) if force.coords == "joint" else (p, pv)
             value = fixed[index] if index in fixed else force(t, own_q, own_v)
