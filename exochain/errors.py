@@ -40,3 +40,7 @@ class OutputError(ExochainError):
 
 class LimitError(ExochainError):
     """Work that cannot fit (memory) was refused before it allocated; the message says how much."""
+
+
+class OrbitError(ExochainError):
+    """A periodic orbit cannot be found or followed (no convergence, no return, sliding)."""
