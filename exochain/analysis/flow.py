@@ -98,6 +98,8 @@ class Flow:
                 "chain (revolute and prismatic joints)"
             )
         self.chain = chain
+        self.forces = tuple(forces)
+        self.model_forces = model_forces
         self.n = n = chain.nv
         self.system = System(
             chain, forces, batch=1, aba=single_aba(chain), include_model=model_forces
