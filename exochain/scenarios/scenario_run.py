@@ -19,7 +19,7 @@ import numpy as np
 from exochain.analysis.sync import SyncResult, analyze
 from exochain.chain import Chain
 from exochain.errors import ExochainError, ScenarioError
-from exochain.forces import Relay, Spring, ViscousDamping
+from exochain.forces import Force, Relay, Spring, ViscousDamping
 from exochain.models.loading import load_model
 from exochain.scenarios.scenario import Scenario, load_scenario
 from exochain.simulation.api import simulate
@@ -70,16 +70,21 @@ def load_chain(scenario: Scenario) -> Chain:
     return load_model(scenario.model, **params)
 
 
+def paper_forces(scenario: Scenario) -> list[Force]:
+    """Return the scenario's paper-coordinate relays, dampers and springs."""
+    return [
+        Relay(list(scenario.relay), coords="paper"),
+        ViscousDamping(list(scenario.damping), coords="paper"),
+        Spring(list(scenario.stiffness), coords="paper"),
+    ]
+
+
 def simulate_scenario(scenario: Scenario, chain: Chain | None = None) -> Trajectory:
     """Simulate the scenario with exactly its paper-coordinate forces."""
     chain = chain or load_chain(scenario)
     if chain.paper.names != scenario.coords:
         raise ScenarioError(f"{scenario.name}: {chain.name} has coordinates {chain.paper.names}")
-    forces = [
-        Relay(list(scenario.relay), coords="paper"),
-        ViscousDamping(list(scenario.damping), coords="paper"),
-        Spring(list(scenario.stiffness), coords="paper"),
-    ]
+    forces = paper_forces(scenario)
     return simulate(
         chain,
         list(scenario.q0),

@@ -1,0 +1,192 @@
+"""A scenario's periodic orbits, their Floquet multipliers and their continuation.
+
+The scenario gives the chain and its paper-coordinate forces (`scenario_run.paper_forces`,
+no model-file forces, as `exochain run` simulates it). An orbit starts from the scenario's
+end state (`simulate_scenario`) or from a guess (``"in-phase"``, ``"anti-phase"``) of
+amplitude ``4 E / (pi k w)`` (`exochain.analysis.orbits.relay_amplitude`), ``E`` and ``k`` the
+first leg's relay and damper and ``w`` the frequency of the linear mode whose legs move that
+way with the least base (`exochain.analysis.modes`). A parameter is a model parameter
+(``m0``, ``l1``: the chain is rebuilt) or anything a sweep axis names (`sweep.resolve`:
+``k0``, ``c_x``, ``E1+E2``, ``damping.phi1``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from exochain.analysis.continuation import Branch, continue_orbit
+from exochain.analysis.floquet import Floquet, floquet
+from exochain.analysis.flow import Flow
+from exochain.analysis.modes import normal_modes
+from exochain.analysis.orbits import PeriodicOrbit, find_orbit, guess_state, relay_amplitude
+from exochain.errors import OrbitError, ScenarioError
+from exochain.limits import check_memory
+from exochain.scenarios.scenario import Scenario
+from exochain.scenarios.scenario_run import load_chain, paper_forces, simulate_scenario
+from exochain.scenarios.sweep import resolve
+
+ORBITS = ("in-phase", "anti-phase")
+_LEGS = {"in-phase": "in phase", "anti-phase": "opposite"}
+MAX_POINTS = 1000  # values of a continuation
+
+
+def with_parameters(scenario: Scenario, params: Mapping[str, float]) -> Scenario:
+    """Return the scenario with model parameters, force symbols or initial values set.
+
+    A name is a model parameter (``m0``, ``l1``), else anything a sweep axis names (``c_x``,
+    ``k1``, ``E1+E2``, ``damping.phi1``, ``phi1`` for its initial value, ``v0.phi2``).
+    """
+    model = dict(scenario.params)
+    kinds = ("relay", "damping", "stiffness", "q0", "v0")
+    vectors = {kind: list(getattr(scenario, kind)) for kind in kinds}
+    for name, value in params.items():
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise ScenarioError(f"{name}={value}: accepted: a number")
+        if name in model:
+            model[name] = float(value)
+            continue
+        try:
+            targets = resolve(scenario, name)
+        except ScenarioError:
+            raise ScenarioError(
+                f"{name}: unknown for {scenario.name}; accepted: a model parameter "
+                f"({', '.join(sorted(model))}), a force symbol (c_x, k1, ...), a coordinate's "
+                "initial value (phi1, v0.phi1) or KIND.COORD"
+            ) from None
+        for kind, index in targets:
+            vectors[kind][index] = float(value)
+    changes: dict[str, Any] = {kind: tuple(values) for kind, values in vectors.items()}
+    return dataclasses.replace(scenario, params=model, **changes)
+
+
+def scenario_flow(scenario: Scenario) -> Flow:
+    """Return the flow of the scenario's chain under its paper forces."""
+    return Flow(load_chain(scenario), paper_forces(scenario), model_forces=False)
+
+
+def start_state(scenario: Scenario, flow: Flow, orbit: str | None) -> np.ndarray:
+    """Return the joint state (2n,) an orbit search starts from (see the module notes)."""
+    if orbit is None:
+        run = simulate_scenario(scenario, flow.chain)
+        return np.concatenate([np.asarray(run.q)[-1], np.asarray(run.v)[-1]])
+    if orbit not in ORBITS:
+        raise ScenarioError(f"orbit {orbit!r}; accepted: {', '.join(ORBITS)}")
+    leg = scenario.coords.index(scenario.pair[0])
+    gain, damping = scenario.relay[leg], scenario.damping[leg]
+    if gain <= 0.0:
+        raise ScenarioError(
+            f"{scenario.name}: no relay drives {scenario.pair[0]} (E = {gain:g}): no limit cycle"
+        )
+    modes = normal_modes(flow.chain, flow.forces, model_forces=False)
+    matching = [m for m in modes.modes if m.legs == _LEGS[orbit]]
+    if not matching or damping <= 0.0:
+        amplitude = 0.2
+    else:
+        mode = min(matching, key=lambda m: m.base_share)
+        amplitude = min(relay_amplitude(gain, damping, mode.natural_frequency_hz), 1.0)
+    pair = (scenario.coords.index(scenario.pair[0]), scenario.coords.index(scenario.pair[1]))
+    return guess_state(flow, pair, orbit, amplitude)
+
+
+@dataclass(frozen=True, eq=False)
+class Stability:
+    """An orbit of a scenario, its multipliers, and optionally its branch.
+
+    Attributes:
+        kind: ``"in-phase"``, ``"anti-phase"``, or ``"end state"`` (from the scenario's run).
+        orbit: The periodic orbit.
+        floquet: Its multipliers.
+        branch: The continuation from it, or None.
+    """
+
+    kind: str
+    orbit: PeriodicOrbit
+    floquet: Floquet
+    branch: Branch | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """Return ``period_s``, the multipliers, the verdict and the branch, JSON-ready."""
+        orbit = self.orbit
+        summary: dict[str, Any] = {
+            "orbit": self.kind,
+            "period_s": orbit.period_s,
+            "residual": orbit.residual,
+            "amplitudes": dict(zip(orbit.flow.chain.paper.names, orbit.amplitudes.tolist())),
+            "phase_difference_deg": orbit.phase_difference_deg,
+            "simultaneous_switches": orbit.simultaneous,
+            **self.floquet.to_dict(),
+        }
+        if self.branch is not None:
+            summary.update(self.branch.to_dict())
+        return summary
+
+
+def parse_continuation(scenario: Scenario, spec: str) -> tuple[str, tuple[float, ...]]:
+    """Parse ``NAME=START:STOP[:NUM][:log]`` (NUM default 21) into the name and its values."""
+    accepted = "accepted: NAME=START:STOP[:NUM][:log], e.g. k0=1:30:30"
+    name, sep, grid = spec.partition("=")
+    parts = grid.split(":")
+    log = parts[-1] == "log"
+    parts = parts[:-1] if log else parts
+    if not sep or not name or len(parts) not in (2, 3):
+        raise ScenarioError(f"--continue {spec!r}: {accepted}")
+    try:
+        start, stop = float(parts[0]), float(parts[1])
+        num = int(parts[2]) if len(parts) == 3 else 21
+    except ValueError:
+        raise ScenarioError(f"--continue {spec!r}: {accepted}") from None
+    if not (math.isfinite(start) and math.isfinite(stop)) or start == stop:
+        raise ScenarioError(f"--continue {spec!r}: START and STOP finite and different")
+    if not 2 <= num <= MAX_POINTS:
+        raise ScenarioError(f"--continue {spec!r}: NUM={num}; accepted: 2 to {MAX_POINTS}")
+    if log and not (start > 0 and stop > 0):
+        raise ScenarioError(f"--continue {spec!r}: log needs START, STOP > 0")
+    check_memory(num * 1e5, what=f"a continuation of {num} points", remedy="fewer points")
+    with_parameters(scenario, {name: start})  # a bad name fails here, before any work
+    values = np.geomspace(start, stop, num) if log else np.linspace(start, stop, num)
+    return name, tuple(float(v) for v in values)
+
+
+def analyze_orbit(
+    scenario: Scenario,
+    *,
+    orbit: str | None = None,
+    continuation: tuple[str, tuple[float, ...]] | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> Stability:
+    """Find the scenario's orbit (from its end state or a guess), its multipliers and branch.
+
+    With ``continuation`` (a name and its values) the scenario is set to the first value and
+    the orbit followed over all of them.
+
+    Raises:
+        OrbitError: No orbit found (or, for the end state, the run did not settle on one).
+        ScenarioError: A bad orbit name or parameter.
+    """
+    if continuation is not None:
+        scenario = with_parameters(scenario, {continuation[0]: continuation[1][0]})
+    flow = scenario_flow(scenario)
+    start = start_state(scenario, flow, orbit)
+    try:
+        found = find_orbit(flow, start, pair=scenario.pair)
+    except OrbitError as exc:
+        where = "the scenario's end state" if orbit is None else f"the {orbit} guess"
+        raise OrbitError(f"{scenario.name} from {where}: {exc}") from None
+    branch = None
+    if continuation is not None:
+        name, values = continuation
+        chain_params = name in scenario.params
+
+        def flow_at(value: float) -> Flow:
+            at = with_parameters(scenario, {name: value})
+            chain = load_chain(at) if chain_params else flow.chain
+            return Flow(chain, paper_forces(at), model_forces=False)
+
+        branch = continue_orbit(flow_at, found, values, name=name, progress=progress)
+    return Stability(orbit or "end state", found, floquet(found), branch)
