@@ -112,6 +112,7 @@ class Flow:
             rows = np.eye(n) if relay.coords == "joint" else chain.paper.T
             for i in np.flatnonzero(relay.gains[0]):
                 self.surfaces.append((k, int(i), np.concatenate([np.zeros(n), rows[i]])))
+        self._split_forces()
 
     def relay_signs(self, signs: np.ndarray) -> list[np.ndarray]:
         """The `System.generalized_force` relay signs of a sign per surface."""
@@ -120,42 +121,67 @@ class Flow:
             out[k][0, i] = s
         return out
 
+    def _tau(self, y: np.ndarray, relay_signs: list[np.ndarray]) -> np.ndarray:
+        n = self.n
+        return self.system.generalized_force(
+            0.0, y[None, :n], y[None, n:], relay_signs=relay_signs
+        )[0]
+
     def field(self, y: np.ndarray, signs: np.ndarray) -> np.ndarray:
         """Return ``f(y)`` (2n,) with the hard relays at ``signs`` (one per surface)."""
         n = self.n
-        q, v = y[None, :n], y[None, n:]
-        tau = self.system.generalized_force(0.0, q, v, relay_signs=self.relay_signs(signs))
-        return np.concatenate([y[n:], self.system.aba(q, v, tau)[0]])
+        tau = self._tau(y, self.relay_signs(signs))
+        a = self.system.aba(y[None, :n], y[None, n:], tau[None])[0]
+        return np.concatenate([y[n:], a])
 
     def force_jacobians(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Return ``dQ/dq`` and ``dQ/dv`` (n, n), joint space, hard relays' signs held."""
         n = self.n
         q, v = y[:n], y[n:]
-        dq, dv = np.zeros((n, n)), np.zeros((n, n))
-        T = self.chain.paper.T if self.system.T is not None else np.eye(n)
-        for force in self.system.forces:
-            own = np.eye(n) if force.coords == "joint" else T
+        dq, dv = self._constant[0].copy(), self._constant[1].copy()
+        for force, own in self._varying:
             jq, jv = _law_jacobians(force, own @ q, own @ v)
             dq += own.T @ jq @ own
             dv += own.T @ jv @ own
         return dq, dv
 
-    def jacobian(self, y: np.ndarray, signs: np.ndarray) -> np.ndarray:
-        """Return ``df/dy`` (2n, 2n) at ``y`` with the hard relays at ``signs``."""
+    def _split_forces(self) -> None:
+        """Sum the Jacobians of the linear laws and hard relays once; keep the others."""
+        n = self.n
+        T = self.chain.paper.T if self.system.T is not None else np.eye(n)
+        self._constant = (np.zeros((n, n)), np.zeros((n, n)))
+        self._varying: list[tuple[Force, np.ndarray]] = []
+        for force in self.system.forces:
+            own = np.eye(n) if force.coords == "joint" else T
+            law = force.elementwise()
+            constant = isinstance(law, LinearDamping | LinearSpring) or (
+                isinstance(law, RelayLaw) and law.smoothing is None
+            )
+            if not constant:
+                self._varying.append((force, own))
+                continue
+            jq, jv = _law_jacobians(force, np.zeros(n), np.zeros(n))
+            self._constant[0][:] += own.T @ jq @ own
+            self._constant[1][:] += own.T @ jv @ own
+
+    def _field_and_jacobian(
+        self, y: np.ndarray, relay_signs: list[np.ndarray]
+    ) -> tuple[np.ndarray, np.ndarray]:
         n = self.n
         q, v = y[:n], y[n:]
-        tau = self.system.generalized_force(
-            0.0, q[None], v[None], relay_signs=self.relay_signs(signs)
-        )[0]
-        da_dq, da_dv, minv = (
-            np.array(a) for a in pin.computeABADerivatives(self.chain.model, self.data, q, v, tau)
-        )
+        tau = self._tau(y, relay_signs)
+        model, data = self.chain.model, self.data
+        da_dq, da_dv, minv = pin.computeABADerivatives(model, data, q, v, tau)
         dQdq, dQdv = self.force_jacobians(y)
         J = np.zeros((2 * n, 2 * n))
         J[:n, n:] = np.eye(n)
         J[n:, :n] = da_dq + minv @ dQdq
         J[n:, n:] = da_dv + minv @ dQdv
-        return J
+        return np.concatenate([v, data.ddq]), J
+
+    def jacobian(self, y: np.ndarray, signs: np.ndarray) -> np.ndarray:
+        """Return ``df/dy`` (2n, 2n) at ``y`` with the hard relays at ``signs``."""
+        return self._field_and_jacobian(y, self.relay_signs(signs))[1]
 
     def values(self, y: np.ndarray) -> np.ndarray:
         """Return ``h_k(y)`` for every surface, (n_surfaces,)."""
@@ -234,11 +260,11 @@ class Flow:
             ``extra``), or None at ``t_max``.
         """
         dim = 2 * self.n
+        relay_signs = self.relay_signs(signs)
 
         def rhs(t: float, z: np.ndarray) -> np.ndarray:
-            y = z[:dim]
-            phi = z[dim:].reshape(dim, dim)
-            return np.concatenate([self.field(y, signs), (self.jacobian(y, signs) @ phi).ravel()])
+            f, J = self._field_and_jacobian(z[:dim], relay_signs)
+            return np.concatenate([f, (J @ z[dim:].reshape(dim, dim)).ravel()])
 
         events: list[Callable[[float, np.ndarray], float]] = []
         for k, (_, _, normal) in enumerate(self.surfaces):
