@@ -11,7 +11,16 @@ from __future__ import annotations
 import argparse
 from typing import Protocol
 
-from exochain.cli.commands import equations, modes, play, reproduce, run, sweep, urdf
+from exochain.cli.commands import (
+    equations,
+    modes,
+    play,
+    reproduce,
+    run,
+    stability,
+    sweep,
+    urdf,
+)
 
 
 class Command(Protocol):
@@ -30,4 +39,4 @@ class Command(Protocol):
         ...
 
 
-COMMANDS: tuple[Command, ...] = (equations, urdf, run, reproduce, sweep, play, modes)
+COMMANDS: tuple[Command, ...] = (equations, urdf, run, reproduce, sweep, play, modes, stability)
