@@ -32,6 +32,7 @@ from exochain.errors import OrbitError, ParameterError
 HARMONIC_SAMPLES = 512  # samples of one period for amplitudes and the first harmonic
 GUESSES = ("in-phase", "anti-phase")
 _MAX_SEGMENTS = 10_000
+ON_SECTION = 1e-12  # |n . y| (m/s or rad/s) within which a state is on the section
 
 
 @dataclass(frozen=True, eq=False)
@@ -74,11 +75,21 @@ def sample(trip: Passage, times: np.ndarray) -> np.ndarray:
     return out
 
 
-def _section_surface(flow: Flow, normal: np.ndarray) -> int | None:
+def _section_surface(flow: Flow, normal: np.ndarray) -> tuple[int | None, float]:
+    """The relay surface that is the section (None), and +1 or -1: their normals' orientation."""
     for k, (_, _, other) in enumerate(flow.surfaces):
-        if np.allclose(other, normal, rtol=0.0, atol=1e-14):
-            return k
-    return None
+        for orientation in (1.0, -1.0):
+            if np.allclose(other, orientation * normal, rtol=0.0, atol=1e-14):
+                return k, orientation
+    return None, 1.0
+
+
+def _moving_down(flow: Flow, normal: np.ndarray, y: np.ndarray) -> bool:
+    """Whether ``normal . y`` is below zero, or on the section and decreasing."""
+    h = float(normal @ y)
+    if abs(h) > ON_SECTION:
+        return h < 0.0
+    return float(normal @ flow.field(y, flow.start_signs(y))) < 0.0
 
 
 def passage(
@@ -98,8 +109,8 @@ def passage(
         OrbitError: No crossing within ``t_max`` seconds, or a relay slides.
     """
     dim = 2 * flow.n
-    section = None if normal is None else _section_surface(flow, normal)
-    armed = normal is not None and float(normal @ y0) < 0.0
+    section, orientation = (None, 1.0) if normal is None else _section_surface(flow, normal)
+    armed = normal is not None and _moving_down(flow, normal, y0)
     signs = flow.start_signs(y0)
     t, y = 0.0, np.asarray(y0, dtype=float)
     end_time = t_max if duration is None else duration
@@ -131,8 +142,9 @@ def passage(
         arrival_field = flow.field(end, signs)
         if hit < len(flow.surfaces):
             new, switched, saltations = flow.switch(end, signs, hit)
-            arrived = section in switched and armed and signs[section] < 0
-            if section in switched and signs[section] > 0:
+            crossing_up = section in switched and orientation * signs[section] < 0
+            arrived = crossing_up and armed
+            if section in switched and not crossing_up:
                 armed = True
             segments.append(_segment(t, t_event, solution, z, saltations, switched))
             signs = new
@@ -248,7 +260,7 @@ def find_orbit(
     normal_unit = normal / np.linalg.norm(normal)
     Z = scipy.linalg.null_space(normal[None, :])
     x = np.asarray(start, dtype=float)
-    if abs(normal @ x) > 1e-12:
+    if abs(normal @ x) > ON_SECTION or _moving_down(flow, normal, x):
         x = passage(flow, x, normal=normal, t_max=t_max).end
     x = x - normal_unit * (normal_unit @ x)
     trip = passage(flow, x, normal=normal, t_max=t_max)
