@@ -16,6 +16,7 @@ period doubling, a complex pair a torus (Neimark-Sacker).
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -203,9 +204,7 @@ def continue_orbit(
         if progress is not None:
             progress(index + 1, len(values))
     bifurcations = [
-        _locate(follower, a, b)
-        for a, b in zip(points, points[1:], strict=False)
-        if a.outside != b.outside
+        _locate(follower, a, b) for a, b in itertools.pairwise(points) if a.outside != b.outside
     ]
     return Branch(name, tuple(points), tuple(bifurcations), stopped)
 

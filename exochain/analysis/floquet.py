@@ -20,7 +20,6 @@ the variational monodromy based at that same state.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -87,9 +86,7 @@ def _trivial(values: np.ndarray, vectors: np.ndarray, field: np.ndarray) -> int:
     return int(np.argmax(alignment))
 
 
-def multipliers(
-    monodromy: np.ndarray, field: np.ndarray
-) -> tuple[np.ndarray, int, float]:
+def multipliers(monodromy: np.ndarray, field: np.ndarray) -> tuple[np.ndarray, int, float]:
     """Return the multipliers (by decreasing modulus), the trivial index and the largest other."""
     values, vectors = np.linalg.eig(monodromy)
     order = np.argsort(-np.abs(values), kind="stable")
@@ -174,8 +171,3 @@ def finite_difference_monodromy(
     ends = np.concatenate([np.asarray(run.q)[:, -1], np.asarray(run.v)[:, -1]], axis=1)
     finite = (ends[:dim] - ends[dim:]).T / (2 * step)
     return MonodromyCheck(time, state, variational, finite)
-
-
-def modulus_margin(result: Floquet) -> float:
-    """Return ``max_nontrivial_modulus - 1`` (negative: stable)."""
-    return result.max_nontrivial_modulus - 1.0 if math.isfinite(result.max_nontrivial_modulus) else math.inf

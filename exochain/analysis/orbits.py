@@ -54,8 +54,10 @@ class Passage:
     def before_arrival(self, order: int = 0) -> np.ndarray:
         """Return ``Phi`` (2n, 2n) of the passage without the switches at its end."""
         last = self.segments[-1]
-        head = propagator(self.segments[:-1], order) if len(self.segments) > 1 else np.eye(
-            last.propagator.shape[0]
+        head = (
+            propagator(self.segments[:-1], order)
+            if len(self.segments) > 1
+            else np.eye(last.propagator.shape[0])
         )
         return last.propagator @ head
 

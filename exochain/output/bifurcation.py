@@ -35,7 +35,9 @@ def _runs(stable: np.ndarray) -> list[tuple[int, int, bool]]:
     return runs
 
 
-def _draw(ax: Axes, x: np.ndarray, y: np.ndarray, stable: np.ndarray, colour: str, label: str) -> None:
+def _draw(
+    ax: Axes, x: np.ndarray, y: np.ndarray, stable: np.ndarray, colour: str, label: str
+) -> None:
     for index, (a, b, is_stable) in enumerate(_runs(stable)):
         ax.plot(
             x[a : b + 1],
@@ -59,7 +61,9 @@ def bifurcation_figure(
         x = np.array([p.param for p in points])
         stable = np.array([p.floquet.stable for p in points])
         leg = [p.orbit.flow.chain.paper.names.index(p.orbit.pair[0]) for p in points]
-        amplitude = np.array([math.degrees(p.orbit.amplitudes[i]) for p, i in zip(points, leg, strict=True)])
+        amplitude = np.array(
+            [math.degrees(p.orbit.amplitudes[i]) for p, i in zip(points, leg, strict=True)]
+        )
         phase = np.array([p.orbit.phase_difference_deg for p in points])
         phase = np.where(phase < -90.0, phase + 360.0, phase)
         _draw(amp_ax, x, amplitude, stable, colour, label)

@@ -117,7 +117,9 @@ class Stability:
             "orbit": self.kind,
             "period_s": orbit.period_s,
             "residual": orbit.residual,
-            "amplitudes": dict(zip(orbit.flow.chain.paper.names, orbit.amplitudes.tolist())),
+            "amplitudes": dict(
+                zip(orbit.flow.chain.paper.names, orbit.amplitudes.tolist(), strict=True)
+            ),
             "phase_difference_deg": orbit.phase_difference_deg,
             "simultaneous_switches": orbit.simultaneous,
             **self.floquet.to_dict(),

@@ -42,7 +42,9 @@ def asymmetric() -> PeriodicOrbit:
     return _model1_orbit("in-phase")
 
 
-def test_saltation_monodromy_matches_finite_differences_of_a_batch(asymmetric: PeriodicOrbit) -> None:
+def test_saltation_monodromy_matches_finite_differences_of_a_batch(
+    asymmetric: PeriodicOrbit,
+) -> None:
     assert not asymmetric.simultaneous
     check = finite_difference_monodromy(asymmetric)
     assert check.error < 1e-6  # measured 6e-10; the issue asks for 1e-4
@@ -93,7 +95,7 @@ def test_verdicts_stable_unstable_marginal() -> None:
     unstable = floquet(_model1_orbit("in-phase", E2=0.75, k0=30.0))
     assert unstable.verdict == "unstable" and not unstable.stable
     assert unstable.max_nontrivial_modulus > 1.01
-    values, trivial, largest = multipliers(np.diag([1.0, 1.0 - 1e-9, 0.5]), np.array([1, 0, 0]))
+    _, trivial, largest = multipliers(np.diag([1.0, 1.0 - 1e-9, 0.5]), np.array([1, 0, 0]))
     assert trivial == 0 and largest == pytest.approx(1.0 - 1e-9)
 
 

@@ -73,7 +73,9 @@ def _cart_orbit(flow: Flow, amplitude: float) -> exochain.analysis.orbits.Period
 
 
 @pytest.mark.parametrize(("m", "c", "k", "E"), [(2.0, 50.0, 1.5, 3.0), (1.0, 10.0, 3.0, 0.5)])
-def test_relay_oscillator_limit_cycle_is_the_closed_form(m: float, c: float, k: float, E: float) -> None:
+def test_relay_oscillator_limit_cycle_is_the_closed_form(
+    m: float, c: float, k: float, E: float
+) -> None:
     amplitude, period, multiplier = relay_oscillator(m, c, k, E)
     flow = cart_flow(m, c, k, E)
     orbit = _cart_orbit(flow, 0.5 * amplitude)
@@ -86,17 +88,18 @@ def test_relay_oscillator_limit_cycle_is_the_closed_form(m: float, c: float, k: 
 
 
 def test_small_amplitude_relay_pendulum_is_the_linear_oscillator() -> None:
-    m, l, k = 12.0, 0.9, 2.0
+    m, length, k = 12.0, 0.9, 2.0
     chain = reduce_chain(
-        exochain.load_model("model1", m1=m, m2=m, l1=l, l2=l, com1=1.0, com2=1.0), ["hip_a"]
+        exochain.load_model("model1", m1=m, m2=m, l1=length, l2=length, com1=1.0, com2=1.0),
+        ["hip_a"],
     )
     g = chain.g
     target = 0.01
-    sigma = k / (2 * m * l**2)
-    wd = math.sqrt(g / l - sigma**2)
+    sigma = k / (2 * m * length**2)
+    wd = math.sqrt(g / length - sigma**2)
     rho = math.exp(-sigma * math.pi / wd)
-    E = m * g * l * target * (1 - rho) / (1 + rho)  # the gain whose limit cycle is `target`
-    amplitude, period, multiplier = relay_oscillator(m * l**2, m * g * l, k, E)
+    E = m * g * length * target * (1 - rho) / (1 + rho)  # the gain whose limit cycle is `target`
+    amplitude, period, multiplier = relay_oscillator(m * length**2, m * g * length, k, E)
     assert amplitude == pytest.approx(target, rel=1e-12)
     forces = [exochain.Relay([E], coords="joint"), exochain.ViscousDamping([k], coords="joint")]
     flow = Flow(chain, forces, model_forces=False)
@@ -132,7 +135,7 @@ def test_anti_phase_orbit_of_identical_legs_leaves_the_base_at_rest() -> None:
 
 
 def test_a_start_off_the_section_is_carried_to_it_first() -> None:
-    amplitude, period, _ = relay_oscillator(2.0, 50.0, 1.5, 3.0)
+    _, period, _ = relay_oscillator(2.0, 50.0, 1.5, 3.0)
     flow = cart_flow(2.0, 50.0, 1.5, 3.0)
     name = flow.chain.paper.names[0]
     orbit = find_orbit(flow, np.array([0.05, 0.4]), pair=(name, name))

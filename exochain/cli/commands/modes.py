@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import math
 from typing import Any
 
@@ -17,7 +16,7 @@ from exochain.models import BUILTIN_MODELS
 from exochain.models.loading import load_model
 from exochain.scenarios.scenario import Scenario, available_scenarios, load_scenario
 from exochain.scenarios.scenario_run import load_chain
-from exochain.scenarios.sweep import resolve
+from exochain.scenarios.stability import with_parameters
 
 NAME = "modes"
 HELP = "normal modes of a scenario's or a model's chain at rest (frequencies, damping, legs)"
@@ -102,32 +101,14 @@ def _scenario(source: str) -> Scenario:
 
 
 def _with_params(scenario: Scenario, params: dict[str, Any]) -> Scenario:
-    """The scenario with ``--set`` applied: model parameters, force symbols, initial values.
-
-    A name is a model parameter (``m0``, ``l1``), else anything a sweep axis names (``c_x``,
-    ``k1``, ``damping.phi1``, ``phi1`` for its initial value, ``v0.phi2``).
-    """
-    model = dict(scenario.params)
-    kinds = ("relay", "damping", "stiffness", "q0", "v0")
-    vectors = {kind: list(getattr(scenario, kind)) for kind in kinds}
+    """The scenario with ``--set`` applied (`exochain.scenarios.stability.with_parameters`)."""
     for name, value in params.items():
         if not isinstance(value, float):
             raise ScenarioError(f"--set {name}={value}: accepted: a number")
-        if name in model:
-            model[name] = value
-            continue
-        try:
-            targets = resolve(scenario, name)
-        except ScenarioError:
-            raise ScenarioError(
-                f"--set {name}: unknown for {scenario.name}; accepted: a model parameter "
-                f"({', '.join(sorted(model))}), a force symbol (c_x, k1, ...), a coordinate's "
-                "initial value (phi1, v0.phi1) or KIND.COORD"
-            ) from None
-        for kind, index in targets:
-            vectors[kind][index] = value
-    changes: dict[str, Any] = {kind: tuple(values) for kind, values in vectors.items()}
-    return dataclasses.replace(scenario, params=model, **changes)
+    try:
+        return with_parameters(scenario, params)
+    except ScenarioError as exc:
+        raise ScenarioError(f"--set {exc}") from None
 
 
 def _configuration(chain: Chain, values: dict[str, float]) -> list[float] | None:

@@ -66,7 +66,10 @@ def handle(args: argparse.Namespace) -> int:
     for name, value in params.items():
         if not isinstance(value, float):
             raise ScenarioError(f"--set {name}={value}: accepted: a number")
-    scenario = with_parameters(scenario, params)
+    try:
+        scenario = with_parameters(scenario, params)
+    except ScenarioError as exc:
+        raise ScenarioError(f"--set {exc}") from None
     continuation = None
     if args.continuation is not None:
         continuation = parse_continuation(scenario, args.continuation)
@@ -76,9 +79,7 @@ def handle(args: argparse.Namespace) -> int:
     for kind in kinds:
         label = f"continuation of the {kind or 'end-state'} orbit"
         progress = _progress(label) if continuation else None
-        result = analyze_orbit(
-            scenario, orbit=kind, continuation=continuation, progress=progress
-        )
+        result = analyze_orbit(scenario, orbit=kind, continuation=continuation, progress=progress)
         results.append(result)
         _report(result)
     summaries = [r.to_dict() for r in results]
@@ -86,7 +87,7 @@ def handle(args: argparse.Namespace) -> int:
     if continuation is None:
         png = multipliers_png(results[0].floquet, title=f"{scenario.name}: {results[0].kind}")
     else:
-        name, values = continuation
+        name = continuation[0]
         branches = [(r.kind, r.branch) for r in results if r.branch is not None]
         log = args.continuation.endswith(":log")
         png = bifurcation_png(branches, parameter=name, log=log)

@@ -1,0 +1,85 @@
+"""``exochain stability``: stability.json and the PNG, written together; one-line errors."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from exochain.cli import main
+
+KEYS = {"period_s", "multipliers", "trivial_index", "max_nontrivial_modulus", "stable"}
+POINT = {
+    "param",
+    "period_s",
+    "amplitude",
+    "phase_difference_deg",
+    "max_nontrivial_modulus",
+    "stable",
+}
+
+
+def test_writes_the_multipliers_of_the_in_phase_orbit(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["stability", "fig3", "--orbit", "in-phase", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "in-phase orbit: period 1.38" in out and ": stable" in out
+    summary = json.loads((tmp_path / "stability.json").read_text())
+    assert KEYS <= set(summary)
+    assert summary["stable"] is True
+    assert len(summary["multipliers"]) == 6 and all(len(z) == 2 for z in summary["multipliers"])
+    trivial = summary["multipliers"][summary["trivial_index"]]
+    assert trivial == pytest.approx([1.0, 0.0], abs=1e-8)
+    assert abs(summary["phase_difference_deg"]) < 1e-6
+    assert (tmp_path / "stability.png").read_bytes().startswith(b"\x89PNG")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["stability.json", "stability.png"]
+
+
+def test_continuation_writes_the_branch_and_its_crossing(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    argv = ["stability", "fig3", "--orbit", "in-phase", "--continue", "k0=17:21:2"]
+    assert main([*argv, "--set", "E1+E2=0.75", "--out", str(tmp_path)]) == 0
+    assert "torus at k0 = 19.1" in capsys.readouterr().out
+    summary = json.loads((tmp_path / "stability.json").read_text())
+    assert KEYS <= set(summary)
+    assert [p["param"] for p in summary["branch"]][:1] == [17.0]
+    assert all(set(p) == POINT for p in summary["branch"])
+    assert [b["kind"] for b in summary["bifurcations"]] == ["torus"]
+    assert 19.1 < summary["bifurcations"][0]["param"] < 19.3
+    assert (tmp_path / "stability.png").read_bytes().startswith(b"\x89PNG")
+
+
+@pytest.mark.parametrize(
+    ("argv", "fragment"),
+    [
+        (["fig99"], "fig99"),
+        (["fig3", "--continue", "k0=1:x"], "accepted: NAME=START:STOP[:NUM][:log]"),
+        (["fig3", "--continue", "k0"], "accepted: NAME=START:STOP[:NUM][:log]"),
+        (["fig3", "--continue", "k0=1:2:1"], "NUM=1; accepted: 2 to 1000"),
+        (["fig3", "--continue", "k0=1:1"], "START and STOP finite and different"),
+        (["fig3", "--continue", "k0=0:2:5:log"], "log needs START, STOP > 0"),
+        (["fig3", "--continue", "k0=1:inf"], "START and STOP finite and different"),
+        (["fig3", "--continue", "bogus=1:2"], "bogus: unknown for fig3"),
+        (["fig3", "--set", "k0=soft"], "--set k0=soft: accepted: a number"),
+        (["fig3", "--orbit", "in-phase", "--set", "E1=0"], "no relay drives phi1"),
+    ],
+)
+def test_bad_input_is_one_line_and_writes_nothing(
+    argv: list[str], fragment: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "out"
+    assert main(["stability", *argv, "--out", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("exochain: error: ") and fragment in err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert not out.exists() or not any(out.iterdir())
+
+
+def test_an_unknown_orbit_is_refused_by_the_parser(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as exit_info:
+        main(["stability", "fig3", "--orbit", "sideways"])
+    assert exit_info.value.code == 2
+    assert "invalid choice: 'sideways'" in capsys.readouterr().err
