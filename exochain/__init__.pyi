@@ -4,7 +4,11 @@ The public API, imported on first use (`lazy_loader` reads this stub): ``import 
 the command line start without loading Pinocchio, matplotlib or meshcat until they are needed.
 """
 
+from .analysis.continuation import Bifurcation, Branch, continue_orbit
+from .analysis.floquet import Floquet, finite_difference_monodromy, floquet
+from .analysis.flow import Flow
 from .analysis.modes import Mode, ModeAnalysis, normal_modes
+from .analysis.orbits import PeriodicOrbit, find_orbit
 from .analysis.sync import SyncMode, SyncResult, analyze
 from .chain import Chain
 from .coordinates import PaperCoordinates
@@ -16,6 +20,7 @@ from .errors import (
     CoordinatesError,
     ExochainError,
     ModelError,
+    OrbitError,
     OutputError,
     ParameterError,
     PlaybackError,
@@ -35,6 +40,7 @@ from .models import BUILTIN_MODELS, example_robot_data_robots
 from .models.loading import load_model
 from .scenarios.scenario import Scenario, available_scenarios, load_scenario
 from .scenarios.scenario_run import ScenarioRun, run_scenario
+from .scenarios.stability import Stability, analyze_orbit
 from .simulation import INTEGRATORS, Integrator, SimulationOptions, simulate, simulate_batch
 from .simulation.trajectory import Trajectory
 
@@ -43,21 +49,27 @@ __version__: str
 __all__ = [
     "BUILTIN_MODELS",
     "INTEGRATORS",
+    "Bifurcation",
+    "Branch",
     "Chain",
     "ClosedForm",
     "CoordinatesError",
     "ExochainError",
     "ExoskeletonSpec",
+    "Floquet",
+    "Flow",
     "Force",
     "Integrator",
     "MatrixForm",
     "Mode",
     "ModeAnalysis",
     "ModelError",
+    "OrbitError",
     "OutputError",
     "PaperCoordinates",
     "ParameterError",
     "Passive",
+    "PeriodicOrbit",
     "PlaybackError",
     "Relay",
     "Scenario",
@@ -67,6 +79,7 @@ __all__ = [
     "SimulationDiverged",
     "SimulationOptions",
     "Spring",
+    "Stability",
     "Strap",
     "SyncMode",
     "SyncResult",
@@ -75,11 +88,16 @@ __all__ = [
     "ViscousDamping",
     "__version__",
     "analyze",
+    "analyze_orbit",
     "available_scenarios",
     "bias",
     "closed_form",
+    "continue_orbit",
     "coriolis_matrix",
     "example_robot_data_robots",
+    "find_orbit",
+    "finite_difference_monodromy",
+    "floquet",
     "gravity",
     "load_model",
     "load_scenario",
