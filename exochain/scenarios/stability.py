@@ -40,7 +40,8 @@ def with_parameters(scenario: Scenario, params: Mapping[str, float]) -> Scenario
     """Return the scenario with model parameters, force symbols or initial values set.
 
     A name is a model parameter (``m0``, ``l1``), else anything a sweep axis names (``c_x``,
-    ``k1``, ``E1+E2``, ``damping.phi1``, ``phi1`` for its initial value, ``v0.phi2``).
+    ``k1``, ``damping.phi1``, ``phi1`` for its initial value, ``v0.phi2``); names joined by
+    ``+`` (``E1+E2``, ``m1+m2``) are all set to the value.
     """
     model = dict(scenario.params)
     kinds = ("relay", "damping", "stiffness", "q0", "v0")
@@ -48,19 +49,20 @@ def with_parameters(scenario: Scenario, params: Mapping[str, float]) -> Scenario
     for name, value in params.items():
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise ScenarioError(f"{name}={value}: accepted: a number")
-        if name in model:
-            model[name] = float(value)
-            continue
-        try:
-            targets = resolve(scenario, name)
-        except ScenarioError:
-            raise ScenarioError(
-                f"{name}: unknown for {scenario.name}; accepted: a model parameter "
-                f"({', '.join(sorted(model))}), a force symbol (c_x, k1, ...), a coordinate's "
-                "initial value (phi1, v0.phi1) or KIND.COORD"
-            ) from None
-        for kind, index in targets:
-            vectors[kind][index] = float(value)
+        for part in name.split("+"):
+            if part in model:
+                model[part] = float(value)
+                continue
+            try:
+                targets = resolve(scenario, part)
+            except ScenarioError:
+                raise ScenarioError(
+                    f"{part}: unknown for {scenario.name}; accepted: a model parameter "
+                    f"({', '.join(sorted(model))}), a force symbol (c_x, k1, ...), a "
+                    "coordinate's initial value (phi1, v0.phi1) or KIND.COORD; join with '+'"
+                ) from None
+            for kind, index in targets:
+                vectors[kind][index] = float(value)
     changes: dict[str, Any] = {kind: tuple(values) for kind, values in vectors.items()}
     return dataclasses.replace(scenario, params=model, **changes)
 
@@ -183,7 +185,7 @@ def analyze_orbit(
     branch = None
     if continuation is not None:
         name, values = continuation
-        chain_params = name in scenario.params
+        chain_params = any(part in scenario.params for part in name.split("+"))
 
         def flow_at(value: float) -> Flow:
             at = with_parameters(scenario, {name: value})
