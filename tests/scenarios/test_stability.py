@@ -71,5 +71,6 @@ def test_a_model_parameter_rebuilds_the_chain_along_a_branch() -> None:
         "14.0",
         "16.0",
     ]
-    assert first.orbit.amplitudes[1] != pytest.approx(last.orbit.amplitudes[1], rel=1e-3)
+    # heavier legs, the same damper: less damping per inertia, a faster damped swing
+    assert first.orbit.period_s > last.orbit.period_s + 1e-6
     assert all(p.orbit.amplitudes[0] < 1e-12 for p in result.branch.points)  # base at rest
