@@ -37,3 +37,18 @@ def test_quick_benchmark_run_writes_its_report(tmp_path: Path, capsys) -> None:
     ]
     assert rows == expected
     assert "| target | model | ratio | met |" in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_quick_stability_benchmark_writes_its_report(tmp_path: Path, capsys) -> None:
+    from benchmarks import stability
+
+    out = tmp_path / "stability.json"
+    assert stability.main(["--quick", "--out", str(out)]) == 0
+    report = json.loads(out.read_text())
+    rows = report["results"]
+    assert len(rows) == 3
+    continuation = rows["continuation over 5 values of k0 (in-phase)"]
+    assert continuation["orbits"] >= 5
+    assert [b["kind"] for b in continuation["bifurcations"]] == ["torus"]
+    assert "| section | wall s | cpu s |" in capsys.readouterr().out

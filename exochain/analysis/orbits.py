@@ -32,6 +32,7 @@ from exochain.errors import OrbitError, ParameterError
 HARMONIC_SAMPLES = 512  # samples of one period for amplitudes and the first harmonic
 GUESSES = ("in-phase", "anti-phase")
 _MAX_SEGMENTS = 10_000
+AT_REST = 1e3  # an orbit whose section leg turns within this times tol of 0 is rest
 ON_SECTION = 1e-12  # |n . y| (m/s or rad/s) within which a state is on the section
 
 
@@ -269,6 +270,13 @@ def find_orbit(
     residual = _residual(trip, x)
     for iteration in range(max_iterations + 1):
         if residual < tol:
+            swing = abs(float(flow.chain.paper.T[names.index(section)] @ x[: flow.n]))
+            if swing < AT_REST * tol:
+                raise OrbitError(
+                    f"Newton on the return map converged to rest ({section} turns at "
+                    f"{swing:.2g}): no limit cycle near the start; the relays may be too weak "
+                    "for the damping"
+                )
             return _orbit(flow, section, pair, x, residual, iteration, trip)
         if iteration == max_iterations:
             break

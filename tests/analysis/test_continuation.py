@@ -73,3 +73,15 @@ def test_kinds_of_crossings() -> None:
     assert kind_of(complex(1.0, 0.0)) == "fold"
     assert kind_of(complex(-1.0, 0.0)) == "period-doubling"
     assert kind_of(complex(0.6, 0.8)) == "torus"
+
+
+def test_a_branch_that_ends_is_stopped_after_step_halving() -> None:
+    """Beyond E = 2.5 the flow has no relay (a damped oscillator): no orbit to find."""
+    m, c, k = 2.0, 50.0, 1.5
+    amplitude, _, _ = relay_oscillator(m, c, k, 2.0)
+    start = find_orbit(cart_flow(m, c, k, 2.0), np.array([amplitude, 0.0]), pair=("x", "x"))
+    branch = continue_orbit(
+        lambda E: cart_flow(m, c, k, E if E <= 2.5 else 0.0), start, (2.0, 3.0), name="E"
+    )
+    assert branch.stopped is not None and branch.stopped.startswith("no orbit beyond 2.5")
+    assert [p.param for p in branch.points] == [2.0, 2.5]

@@ -164,3 +164,9 @@ def test_unknown_coordinates_and_guesses_are_refused() -> None:
         find_orbit(flow, np.zeros(2), pair=("phi9", "phi9"))
     with pytest.raises(exochain.ParameterError, match="in-phase, anti-phase"):
         guess_state(flow, (0, 0), "sideways", 0.1)
+
+
+def test_a_damped_oscillator_without_relay_has_no_orbit() -> None:
+    flow = cart_flow(2.0, 50.0, 1.5, 0.0)
+    with pytest.raises(OrbitError, match="converged to rest"):
+        find_orbit(flow, np.array([0.1, 0.0]), pair=("x", "x"))
