@@ -105,7 +105,10 @@ def bifurcation_png(
 
 
 def multipliers_png(result: Floquet, *, title: str = "") -> bytes:
-    """Return the multipliers in the complex plane with the unit circle, PNG bytes."""
+    """Return the multipliers in the complex plane with the unit circle, PNG bytes.
+
+    ``title`` goes before the verdict and the largest non-trivial modulus.
+    """
     figure = Figure(figsize=(4.5, 4.5))
     ax = figure.subplots()
     angle = np.linspace(0.0, 2 * math.pi, 361)
@@ -124,6 +127,7 @@ def multipliers_png(result: Floquet, *, title: str = "") -> bytes:
     ax.set_xlabel("Re")
     ax.set_ylabel("Im")
     ax.legend(fontsize=8, loc="lower left")
-    ax.set_title(title or f"{result.verdict}: max |mu| = {result.max_nontrivial_modulus:.4f}")
+    verdict = f"{result.verdict}: max |mu| = {result.max_nontrivial_modulus:.4f}"
+    ax.set_title(f"{title}, {verdict}" if title else verdict, fontsize=10)
     figure.tight_layout()
     return png_bytes(figure, dpi=90.0)
