@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-import time
+import sys
+import types
 from pathlib import Path
 
 import pinocchio as pin
@@ -75,13 +76,12 @@ def test_an_entity_standing_for_a_mass_is_refused() -> None:
 def test_a_billion_laughs_is_refused_at_once(tmp_path: Path) -> None:
     path = tmp_path / "laughs.urdf"
     path.write_text(BILLION_LAUGHS, encoding="utf-8")
-    start = time.perf_counter()
+    # Refused by the declaration check, before any expansion (which would need gigabytes).
     for source in (BILLION_LAUGHS, path):
         with pytest.raises(ModelError, match="DOCTYPE"):
             load_model(source)
     with pytest.raises(ModelError, match="DOCTYPE"):
         mount(BILLION_LAUGHS, ["pivot"])
-    assert time.perf_counter() - start < 5
 
 
 def test_a_limb_is_checked_before_it_is_turned_upright() -> None:
@@ -136,12 +136,34 @@ def test_a_malformed_tree_is_one_line_before_pinocchio_prints_to_stderr(
     assert capfd.readouterr().err == ""  # urdfdom never saw it
 
 
-def test_a_deep_chain_is_checked_in_linear_time() -> None:
-    links = "".join(f'<link name="l{i}"/>' for i in range(20000))
+def _lines_run_checking_a_chain(n_links: int) -> int:
+    """Python lines executed inside ``check_tree`` for a straight chain of ``n_links``."""
+    links = "".join(f'<link name="l{i}"/>' for i in range(n_links))
     joints = "".join(
         f'<joint name="j{i}" type="fixed"><parent link="l{i}"/><child link="l{i + 1}"/></joint>'
-        for i in range(19999)
+        for i in range(n_links - 1)
     )
-    start = time.perf_counter()
-    check_tree(parse_urdf_root(f"<robot name='deep'>{links}{joints}</robot>", "deep"), "deep")
-    assert time.perf_counter() - start < 2
+    root = parse_urdf_root(f"<robot name='deep'>{links}{joints}</robot>", "deep")
+    count = 0
+
+    def local(frame: types.FrameType, event: str, arg: object) -> object:
+        nonlocal count
+        count += event == "line"
+        return local
+
+    def outer(frame: types.FrameType, event: str, arg: object) -> object:
+        return local if frame.f_code is check_tree.__code__ else None
+
+    sys.settrace(outer)
+    try:
+        check_tree(root, "deep")
+    finally:
+        sys.settrace(None)
+    return count
+
+
+def test_a_deep_chain_is_checked_in_linear_time() -> None:
+    # Counted, not timed: a walk from every link up to the root would run ~n^2/2 lines
+    # (16x for 4x the links); the check must stay linear (4x), whatever the machine's load.
+    small, large = (_lines_run_checking_a_chain(n) for n in (5000, 20000))
+    assert 3.9 < large / small < 4.1, (small, large)
