@@ -41,9 +41,14 @@ def test_a_reader_that_goes_away_ends_quietly() -> None:
 
 
 @pytest.mark.parametrize("seed", range(6))
-def test_ctrl_c_while_starting_is_one_line(seed: int, tmp_path: Path) -> None:
-    """SIGINT at a random moment of the start (imports) or of the work: stopped, one line."""
-    delay = random.Random(seed).uniform(0.05, 1.0)
+def test_ctrl_c_during_the_work_is_one_line(seed: int, tmp_path: Path) -> None:
+    """SIGINT at a random moment of the work (the figure's libraries load lazily in it).
+
+    The clock starts at the progress bar's first byte: before exochain's ``main`` runs, the
+    interpreter and the package import are Python's (its own KeyboardInterrupt traceback),
+    a window that grows without bound on a loaded machine, so no fixed delay stays after it.
+    """
+    delay = random.Random(seed).uniform(0.0, 1.0)
     process = _exochain(
         "reproduce",
         "--only",
@@ -54,15 +59,16 @@ def test_ctrl_c_while_starting_is_one_line(seed: int, tmp_path: Path) -> None:
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
     )
+    assert process.stderr is not None
+    first = process.stderr.read(1)
     time.sleep(delay)
     process.send_signal(signal.SIGINT)
-    _, err = process.communicate(timeout=60)
+    _, rest = process.communicate(timeout=120)
+    err = first + rest
     assert "Traceback" not in err, f"delay {delay:.2f} s:\n{err}"
-    # Before Python's own handler is in place SIGINT ends the process; after, exochain does.
-    # It is never lost: the run takes longer than the latest signal.
-    assert process.returncode in (130, -signal.SIGINT), (delay, process.returncode, err)
-    if process.returncode == 130:
-        assert err.strip().splitlines()[-1] == "exochain: interrupted"
+    # It is never lost: the run (2.6 s on a quiet machine) takes longer than the latest signal.
+    assert process.returncode == 130, (delay, process.returncode, err)
+    assert err.strip().splitlines()[-1] == "exochain: interrupted"
     leftovers = [p.name for p in (tmp_path / "out").glob("*") if ".part" in p.name]
     assert leftovers == []
 
