@@ -100,7 +100,7 @@ def comfort(
     *,
     actuators: Sequence[Force] = (),
     window: tuple[float, float] | None = None,
-    method: str = "state",
+    method: str = "fundamental",
 ) -> Comfort:
     """Compute the comfort measures of a single-run trajectory of a human-plus-exoskeleton chain.
 

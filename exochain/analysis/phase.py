@@ -1,8 +1,16 @@
 """The phase of an oscillating coordinate, and circular measures of a phase difference.
 
-Phases are unwrapped, in rad, ``-pi/2`` at an upward mean crossing (``q = mean``, ``v > 0``):
-``state`` is ``atan2(-v / omega, q - mean)``, ``marker`` adds ``2 pi`` per upward crossing and
-is linear in between, ``hilbert`` is the angle of the analytic signal of the detrended q.
+Phases are unwrapped, in rad, ``-pi/2`` at an upward mean crossing (``q = mean``, ``v > 0``)
+of a sine: ``fundamental`` is the phase of q's first harmonic (the default of
+`exochain.analysis.sync.analyze`), ``state`` is ``atan2(-v / omega, q - mean)``, ``marker``
+adds ``2 pi`` per upward crossing and is linear in between, ``hilbert`` is the angle of the
+analytic signal of the detrended q. `PHASES` maps each method's name to its function.
+
+Only ``fundamental`` is blind to the waveform: a harmonic (``cos(wt) + a cos(2wt)``) makes the
+state and Hilbert phases of a signal ripple within each cycle, so that two perfectly locked
+signals of different shapes show a wobbling phase difference (state: R = 0.79 for a = 0.5, 0.71
+for a = 0.6), and shifts its mean crossings, so that the marker phase of such a pair is offset
+by a constant (21 deg for a = 0.5) though their fundamentals are in phase.
 Crossings count only after q has left a band of half its standard deviation (0.35 of a sine's
 amplitude), so noise up to a tenth of the amplitude rarely fakes a cycle, and are located by a
 line fitted through the samples inside the band. The mean is taken over whole cycles: over N
@@ -11,9 +19,11 @@ cycles plus a part it is biased by up to ``A / (pi N)``.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.integrate import trapezoid
+from scipy.integrate import cumulative_trapezoid, trapezoid
 from scipy.signal import detrend, hilbert, savgol_filter
 
 from exochain.errors import ParameterError
@@ -108,6 +118,44 @@ def state_phase(t: ArrayLike, q: ArrayLike, v: ArrayLike | None = None) -> Float
     return np.unwrap(np.arctan2(-v_arr * period / (2 * np.pi), x))
 
 
+def fundamental_phase(t: ArrayLike, q: ArrayLike) -> FloatArray:
+    """Phase of q's fundamental (first harmonic), unwrapped, rad, shape (n_t,).
+
+    With ``omega = 2 pi / T`` from the mean period T between upward mean crossings, the phase
+    is ``omega t + arg <(q - mean) exp(-i omega t)>``, the average taken over one period
+    centred on t. Over exactly one period the average removes the mean and every harmonic of
+    a T-periodic signal, so ``A cos(omega t + theta) + harmonics`` has phase ``omega t +
+    theta`` whatever its shape. A frequency that wanders by a fraction eps from 1 / T leaks
+    a ripple of order eps rad; noise is averaged over a period.
+
+    Args:
+        t: (n_t,) strictly increasing times, s (the average integrates by trapezoids, so t
+            need not be uniform).
+        q: (n_t,) the oscillating coordinate, at least two full cycles.
+
+    Returns:
+        (n_t,) phase, rad; NaN within half a period of either end.
+    """
+    t_arr, q_arr = signal(t, q, "q")
+    x, crossings = centred_crossings(t_arr, q_arr, "q")
+    period = float(np.diff(crossings).mean())
+    omega = 2 * np.pi / period
+    s = t_arr - t_arr[0]
+    integral = cumulative_trapezoid(x * np.exp(-1j * omega * s), s, initial=0.0)
+    lo, hi = s - period / 2, s + period / 2
+    inside = (lo >= 0.0) & (hi <= s[-1])
+    phase = np.full(t_arr.shape, np.nan)
+    if np.count_nonzero(inside) >= 2:
+        mean = _interp(hi[inside], s, integral) - _interp(lo[inside], s, integral)
+        phase[inside] = np.unwrap(omega * s[inside] + np.angle(mean))
+    return phase
+
+
+def _interp(at: FloatArray, s: FloatArray, values: np.ndarray) -> np.ndarray:
+    """Complex ``values`` sampled at ``s``, linearly interpolated at ``at``."""
+    return np.interp(at, s, values.real) + 1j * np.interp(at, s, values.imag)
+
+
 def marker_phase(t: ArrayLike, q: ArrayLike) -> FloatArray:
     """Marker phase, ``-pi/2 + 2 pi k`` at the k-th upward mean crossing, linear in between.
 
@@ -144,6 +192,32 @@ def hilbert_phase(t: ArrayLike, q: ArrayLike, *, trim: float = 0.1) -> FloatArra
     n_trim = round(trim * q_arr.size)
     phase[:n_trim] = phase[q_arr.size - n_trim :] = np.nan
     return phase
+
+
+def _state(t: FloatArray, q: FloatArray, v: FloatArray | None, *, trim: float) -> FloatArray:
+    return state_phase(t, q, v)
+
+
+def _fundamental(t: FloatArray, q: FloatArray, v: FloatArray | None, *, trim: float) -> FloatArray:
+    return fundamental_phase(t, q)
+
+
+def _marker(t: FloatArray, q: FloatArray, v: FloatArray | None, *, trim: float) -> FloatArray:
+    return marker_phase(t, q)
+
+
+def _hilbert(t: FloatArray, q: FloatArray, v: FloatArray | None, *, trim: float) -> FloatArray:
+    return hilbert_phase(t, q, trim=trim)
+
+
+PHASES: dict[str, Callable[..., FloatArray]] = {
+    "fundamental": _fundamental,
+    "state": _state,
+    "marker": _marker,
+    "hilbert": _hilbert,
+}
+"""Each phase method by name, called as ``PHASES[method](t, q, v, trim=trim)`` (q's rate v,
+or None, serves the state phase only; ``trim``, the Hilbert phase's edge fraction)."""
 
 
 def phase_difference(phase1: ArrayLike, phase2: ArrayLike) -> FloatArray:

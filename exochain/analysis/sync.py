@@ -1,6 +1,9 @@
 """Phase synchronization of two oscillating coordinates, e.g. two legs on a common moving base.
 
-The phases come from `exochain.analysis.phase`. :func:`analyze` classifies a pair over a
+The phases come from `exochain.analysis.phase`, by default the phase of each signal's
+fundamental, which two locked signals of different waveforms share (a relay-driven leg is not
+a sine; its harmonics make the state, Hilbert and marker phases call such a pair unlocked or
+offset). :func:`analyze` classifies a pair over a
 window (default: the last third of the record, or the last period of the slower link if
 longer) from ``dphi = wrap(phase1 - phase2)``:
 
@@ -28,20 +31,18 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from exochain.analysis.phase import (
+    PHASES,
     FloatArray,
     centred_crossings,
     circular_mean,
-    hilbert_phase,
     locking_value,
-    marker_phase,
     phase_difference,
     signal,
-    state_phase,
     wrap,
 )
 from exochain.errors import ParameterError
 
-METHODS = ("state", "marker", "hilbert")
+METHODS = tuple(PHASES)  # the default, "fundamental", first
 
 
 class SyncMode(enum.StrEnum):
@@ -170,17 +171,6 @@ def _signals(
     return t_arr, x1, x2, v1_arr, v2_arr
 
 
-def _phase(
-    method: str, t: FloatArray, q: FloatArray, v: FloatArray | None, *, trim: float
-) -> FloatArray:
-    """The phase of one signal by ``method`` (the velocity serves the state phase only)."""
-    if method == "state":
-        return state_phase(t, q, v)
-    if method == "marker":
-        return marker_phase(t, q)
-    return hilbert_phase(t, q, trim=trim)
-
-
 def analyze(
     t: ArrayLike,
     q1: ArrayLike,
@@ -188,7 +178,7 @@ def analyze(
     *,
     v1: ArrayLike | None = None,
     v2: ArrayLike | None = None,
-    method: str = "state",
+    method: str = "fundamental",
     window: tuple[float, float] | None = None,
     tolerance_deg: float = 20.0,
     min_locking: float = 0.9,
@@ -205,7 +195,8 @@ def analyze(
         q2: (n_t,) coordinate of link 2.
         v1: (n_t,) rate of q1, used by ``state`` only; estimated if None.
         v2: (n_t,) rate of q2, used by ``state`` only; estimated if None.
-        method: Phase method, one of :data:`METHODS`.
+        method: Phase method, one of :data:`METHODS`: ``fundamental`` (the default) is the
+            only one blind to the waveform (see `exochain.analysis.phase`).
         window: (start, end) analysis window, s, at least one period of the slower link.
         tolerance_deg: Half-width of the in- and anti-phase bands and largest drift, deg, (0, 90].
         min_locking: Smallest locking value of any locked mode, (0, 1].
@@ -233,7 +224,8 @@ def analyze(
         # A link at rest has no phase (nor crossings, hence marker phases, late in the record).
         mode = SyncMode.DECAYED
     else:
-        phases = [_phase(method, t_arr, x, v, trim=trim) for x, v in ((x1, v1_arr), (x2, v2_arr))]
+        phase = PHASES[method]
+        phases = [phase(t_arr, x, v, trim=trim) for x, v in ((x1, v1_arr), (x2, v2_arr))]
         dphi = phase_difference(*phases)
         selected = in_window & np.isfinite(dphi)
         if np.count_nonzero(selected) < 2:

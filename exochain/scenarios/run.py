@@ -34,7 +34,7 @@ from exochain._io import json_bytes, make_folder, output_path, safe_name, write_
 from exochain.analysis.comfort import Comfort, comfort
 from exochain.analysis.sync import SyncResult, analyze
 from exochain.chain import Chain
-from exochain.errors import ExochainError, ParameterError
+from exochain.errors import ExochainError, ParameterError, did_you_mean
 from exochain.forces import Force
 from exochain.models.limbs import mount
 from exochain.output.figures import png_bytes
@@ -148,7 +148,7 @@ def run(
     integrator: str = "semi-implicit",
     coords: str = "paper",
     pair: tuple[str, str] | None = None,
-    method: str = "state",
+    method: str = "fundamental",
     html: bool = False,
 ) -> RunResult:
     """Simulate ``chain``, analyse the run and write its files into ``out``.
@@ -254,7 +254,7 @@ def _pair(chain: Chain, pair: tuple[str, str] | None, coords: str) -> tuple[str,
         if label not in names:
             raise ParameterError(
                 f"pair names coordinate {label!r}, which {chain.name} does not have in "
-                f"{coords} coordinates; accepted: {', '.join(names)}"
+                f"{coords} coordinates; accepted: {', '.join(names)}" + did_you_mean(label, names)
             )
     return pair
 
@@ -301,6 +301,7 @@ def _state(
             if key not in names:
                 raise ParameterError(
                     f"{label} names coordinate {key!r}; accepted: {', '.join(names)}"
+                    + did_you_mean(key, names)
                 )
             state[list(names).index(key)] = float(number)
         return state

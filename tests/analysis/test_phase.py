@@ -10,6 +10,7 @@ import pytest
 from exochain.analysis.phase import (
     circular_mean,
     frequency,
+    fundamental_phase,
     hilbert_phase,
     locking_value,
     marker_phase,
@@ -32,6 +33,34 @@ def test_state_phase_matches_the_true_phase() -> None:
     np.testing.assert_allclose(angle_error(estimated[50:-50], true[50:-50]), 0.0, atol=2e-3)
     np.testing.assert_allclose(angle_error(estimated, true), 0.0, atol=0.05)
     np.testing.assert_allclose(np.diff(estimated).min(), w / FS, rtol=0.05)  # unwrapped
+
+
+def test_fundamental_phase_is_the_first_harmonics() -> None:
+    t = times(20.37)  # not a whole number of cycles
+    w = 2 * math.pi * 1.3
+    true = w * t + 0.7
+    shapes = (
+        np.cos(true),
+        np.cos(true) + 0.6 * np.cos(2 * true - 0.4),  # 60 % second harmonic
+        np.cos(true) + 0.5 * np.sin(3 * true) + 0.3 * np.cos(5 * true),  # odd harmonics
+    )
+    half = round(0.5 / 1.3 * FS)
+    for q in shapes:
+        phase = fundamental_phase(t, 0.2 + q)
+        assert np.isnan(phase[: half - 1]).all() and np.isnan(phase[-half + 1 :]).all()
+        inside = np.isfinite(phase)
+        assert inside.sum() >= t.size - 2 * (half + 1)
+        # -pi/2 at the fundamental's upward crossing; one-period average by trapezoids.
+        np.testing.assert_allclose(angle_error(phase[inside], true[inside]), 0.0, atol=1e-3)
+        np.testing.assert_allclose(np.diff(phase[inside]).min(), w / FS, rtol=1e-2)
+    rng = np.random.default_rng(12)
+    noisy = fundamental_phase(t, np.cos(true) + 0.1 * rng.standard_normal(t.size))
+    inside = np.isfinite(noisy)
+    error = angle_error(noisy[inside], true[inside])
+    # Averaging N = 77 samples a period leaves a phase noise of sigma / (A sqrt(N / 2)) =
+    # 0.016 rad rms (a sample-by-sample estimate would see about 0.1).
+    assert np.sqrt(np.mean(error**2)) < 1.5 * 0.1 / np.sqrt(77 / 2)
+    assert np.abs(error).max() < 5 * 0.1 / np.sqrt(77 / 2)
 
 
 def test_marker_phase_is_linear_between_crossings() -> None:

@@ -235,13 +235,17 @@ def test_non_uniform_sampling() -> None:
     w = 2 * math.pi * 1.0
     q1, q2 = np.cos(w * t), np.cos(w * t + 1.0)
     v1, v2 = -w * np.sin(w * t), -w * np.sin(w * t + 1.0)
-    for result in (analyze(t, q1, q2, v1=v1, v2=v2), analyze(t, q1, q2, method="marker")):
+    for result in (
+        analyze(t, q1, q2, v1=v1, v2=v2, method="state"),
+        analyze(t, q1, q2, method="marker"),
+        analyze(t, q1, q2),  # the fundamental phase integrates by trapezoids: any sampling
+    ):
         assert result.mode is SyncMode.LOCKED
         np.testing.assert_allclose(result.phase_difference_deg, -math.degrees(1.0), atol=0.5)
     with pytest.raises(ParameterError, match="uniform"):
         analyze(t, q1, q2, method="hilbert")
     with pytest.raises(ParameterError, match="uniform"):
-        analyze(t, q1, q2)
+        analyze(t, q1, q2, method="state")
 
 
 def test_result_to_dict_is_json_ready() -> None:
@@ -250,7 +254,7 @@ def test_result_to_dict_is_json_ready() -> None:
     locked = analyze(t, q, -q)
     data = json.loads(json.dumps(locked.to_dict(), allow_nan=False))
     assert data["mode"] == "anti-phase"
-    assert data["method"] == "state"
+    assert data["method"] == "fundamental"
     assert isinstance(data["frequency_hz"], list) and len(data["window"]) == 2
     assert set(data) == {f.name for f in dataclasses.fields(locked)}
     decayed = analyze(t, q * np.exp(-t / 3.0), q)
@@ -296,3 +300,35 @@ def test_bad_inputs_raise_parameter_error(kwargs: dict, match: str) -> None:
         analyze(args.pop("t"), args.pop("q1"), args.pop("q2"), **args)
     assert "\n" not in str(info.value)
     assert isinstance(info.value, ValueError)
+
+
+@pytest.mark.parametrize("harmonic", [0.3, 0.5, 0.6, 1.0])
+@pytest.mark.parametrize("dphi", [0.0, math.pi, 1.0])
+def test_the_default_is_blind_to_the_waveform(harmonic: float, dphi: float) -> None:
+    # q2 = the fundamental of q1 shifted by dphi, plus a second (and a third) harmonic: a
+    # perfectly locked pair of different shapes. The phase of a signal is that of its
+    # fundamental, so the pair is locked at dphi with R = 1 whatever the harmonics.
+    t = times(30.0)
+    w = 2 * math.pi * 0.8
+    q1 = np.cos(w * t + dphi)
+    q2 = 0.4 * (np.cos(w * t) + harmonic * np.cos(2 * w * t + 1.0) + 0.2 * np.sin(3 * w * t))
+    result = analyze(t, q1, q2)
+    assert result.method == "fundamental"
+    assert result.mode is expected_mode(dphi)
+    np.testing.assert_allclose(result.locking_value, 1.0, atol=1e-4)
+    np.testing.assert_allclose(
+        angle_error(math.radians(result.phase_difference_deg), dphi), 0.0, atol=math.radians(0.1)
+    )
+    np.testing.assert_allclose(result.frequency_hz, (0.8, 0.8), rtol=1e-4)
+
+
+def test_the_state_phase_is_not_blind_to_the_waveform() -> None:
+    # What the default avoids: the state phase of q2 ripples within each cycle, so the pair
+    # of the test above (dphi = 0, harmonic 0.5) is called not synchronized.
+    t = times(30.0)
+    w = 2 * math.pi * 0.8
+    q1 = np.cos(w * t)
+    q2 = np.cos(w * t) + 0.5 * np.cos(2 * w * t + 1.0)
+    result = analyze(t, q1, q2, method="state")
+    assert result.mode is SyncMode.NOT_SYNCHRONIZED and result.locking_value < 0.9
+    assert analyze(t, q1, q2).mode is SyncMode.IN_PHASE

@@ -53,7 +53,7 @@ def test_fig6_is_anti_phase_at_the_end_but_poorly_locked_over_the_record() -> No
     run = run_scenario("fig6")
     assert run.sync.mode is SyncMode.ANTI_PHASE
     assert run.sync.locking_value > 0.95  # well locked in the last third ...
-    assert run.record_locking < 0.9  # ... not over the whole record
+    assert run.record_locking < 0.95  # ... not over the whole record (others: > 0.97)
     assert run.sync.time_to_sync_s is not None and run.sync.time_to_sync_s > 10.0
 
 

@@ -234,7 +234,7 @@ def test_no_html_and_check(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> N
     code, stdout, err = run_main(["reproduce", "--out", str(out), "--no-html", "--check"])
     assert code == 1
     assert err.endswith("exochain: error: measured mode or checks disagree with the claim: fig4\n")
-    assert stdout.strip().splitlines()[-1].endswith("| anti-phase | -179.5 | 0.973 | - | no |")
+    assert stdout.strip().splitlines()[-1].endswith("| anti-phase | 179.8 | 0.997 | 1.9 | no |")
     assert sorted(p.name for p in out.iterdir()) == [
         "fig4.json",
         "fig4.npz",

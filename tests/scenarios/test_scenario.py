@@ -197,7 +197,11 @@ def test_unknown_scenario_lists_the_available_ones() -> None:
         ('coords = ["x", "phi1", "phi2"]', 'coords = ["x", "y"]', "[forces] coords: ['x', 'y']"),
         ('pair = ["phi1", "phi2"]', 'pair = ["phi1", "phi1"]', "[analysis] pair: expected two"),
         ('pair = ["phi1", "phi2"]', 'pair = ["phi1", "y"]', "[analysis] pair: expected two"),
-        ('method = "state"', 'method = "fft"', "[analysis] method: 'fft'; accepted: state"),
+        (
+            'method = "state"',
+            'method = "fft"',
+            "[analysis] method: 'fft'; accepted: fundamental, state",
+        ),
         ('mode = "anti-phase"', 'mode = "antiphase"', "[claim] mode: 'antiphase'; accepted:"),
         ('integrator = "semi-implicit"', 'integrator = "euler"', "[run] integrator: 'euler'"),
         ("record_every = 5", "record_every = 0", "[run] record_every: expected an integer"),
