@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import difflib
+from collections.abc import Iterable
+
 
 class ExochainError(Exception):
     """Base class of every error exochain raises on purpose.
@@ -40,3 +43,12 @@ class OutputError(ExochainError):
 
 class LimitError(ExochainError):
     """Work that cannot fit (memory) was refused before it allocated; the message says how much."""
+
+
+def did_you_mean(word: str, choices: Iterable[str]) -> str:
+    """``"; did you mean 'X'?"`` for the choice closest to a misspelt ``word``, or ``""``.
+
+    For the end of an error message that lists what is accepted (`difflib`'s ratio >= 0.6).
+    """
+    close = difflib.get_close_matches(str(word), [str(c) for c in choices], n=1)
+    return f"; did you mean {close[0]!r}?" if close else ""

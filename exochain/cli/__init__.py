@@ -2,6 +2,9 @@
 
 Each subcommand is a module of `exochain.cli.commands` (its parser options and its handler);
 `exochain.cli.commands.COMMANDS` lists them once, in the order ``exochain --help`` shows.
+Every parser formats its help with `HelpFormatter`: each option's default is appended to its
+help, and the command's ``EXAMPLES`` are its epilog, so a new command gets both by declaring
+them.
 `main` imports them itself, inside its error handling, so that Ctrl-C while the heavy
 libraries load ends with one line and exit code 130, never a traceback. While they load, its
 SIGINT handler only takes note (an exception raised inside a library's import can be swallowed
@@ -15,6 +18,7 @@ import argparse
 import os
 import signal
 import sys
+import textwrap
 import threading
 from collections.abc import Callable, Sequence
 from types import FrameType
@@ -35,17 +39,62 @@ class Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see '{self.prog} --help')\n")
 
 
+class HelpFormatter(argparse.HelpFormatter):
+    """Help that shows each option's default and keeps the epilog's lines (the examples).
+
+    The default is appended as ``(default: VALUE)`` to an option's help unless the help already
+    says it, or there is none to show (None, False, an empty list: an unset option). The
+    description and epilog are wrapped line by line, so an example stays on its own line.
+    """
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        text = action.help or ""
+        default = action.default
+        unset = default is None or default is False or default == [] or default is argparse.SUPPRESS
+        if action.option_strings and not unset and "%(default)" not in text:
+            text = f"{text} (default: %(default)s)".strip()
+        return text
+
+    def _fill_text(self, text: str, width: int, indent: str) -> str:
+        lines = []
+        for line in text.splitlines():
+            extra = line[: len(line) - len(line.lstrip())]
+            wrapped = textwrap.fill(
+                line.strip(),
+                width,
+                initial_indent=indent + extra,
+                subsequent_indent=indent + extra + "    ",
+                break_on_hyphens=False,
+            )
+            lines.append(wrapped)
+        return "\n".join(lines)
+
+
+def examples(lines: Sequence[str]) -> str:
+    """The epilog of a command's ``--help``: its example command lines."""
+    return "examples:\n" + "\n".join(f"  {line}" for line in lines)
+
+
 def parser(commands: Sequence[Command]) -> argparse.ArgumentParser:
     """Return the parser of the ``exochain`` command and its subcommands."""
     main_parser = Parser(
         prog="exochain",
         description="Dynamics and synchronization of human-plus-exoskeleton kinematic chains.",
+        epilog=examples(
+            ("exochain reproduce --only fig2", "exochain run --model model1 --out runs")
+        )
+        + "\n\n'exochain COMMAND --help' shows a command's options, defaults and examples.",
+        formatter_class=HelpFormatter,
     )
     main_parser.add_argument("--version", action="version", version=f"exochain {__version__}")
     subparsers = main_parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for command in commands:
         sub = subparsers.add_parser(
-            command.NAME, help=command.HELP, description=command.DESCRIPTION
+            command.NAME,
+            help=command.HELP,
+            description=command.DESCRIPTION or command.HELP[:1].upper() + command.HELP[1:] + ".",
+            epilog=examples(command.EXAMPLES),
+            formatter_class=HelpFormatter,
         )
         command.configure(sub)
         sub.set_defaults(handle=command.handle)

@@ -24,7 +24,7 @@ import numpy as np
 import numpy.typing as npt
 
 from exochain.chain import Chain, check_coords
-from exochain.errors import ParameterError
+from exochain.errors import ParameterError, did_you_mean
 
 # The (B, n) parameter arrays of a force before `Force.bind` fixes B and n.
 UNBOUND = np.empty((0, 0))
@@ -206,6 +206,7 @@ def per_coordinate(
             raise ParameterError(
                 f"{what} name coordinate {unknown[0]!r}, which {chain.name} does not have in "
                 f"{coords} coordinates; accepted: {', '.join(names)}"
+                + did_you_mean(unknown[0], names)
             )
         values = [float(values.get(name, 0.0)) for name in names]
     array = np.asarray(values, dtype=float)

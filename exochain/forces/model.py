@@ -7,7 +7,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from exochain.chain import Chain
-from exochain.errors import ParameterError
+from exochain.errors import ParameterError, did_you_mean
 from exochain.forces.base import Force
 from exochain.forces.damping import ViscousDamping
 from exochain.forces.relay import Relay
@@ -62,7 +62,7 @@ def exo_relay(
         if unknown:
             raise ParameterError(
                 f"gain for joint {unknown[0]!r}, which the exoskeleton of {chain.name} does not "
-                f"actuate; accepted: {', '.join(actuators)}"
+                f"actuate; accepted: {', '.join(actuators)}{did_you_mean(unknown[0], actuators)}"
             )
         by_joint = {j: float(gains.get(j, 0.0)) for j in actuators}
     else:

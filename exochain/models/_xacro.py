@@ -12,7 +12,7 @@ from pathlib import Path
 
 import xacro
 
-from exochain.errors import ModelError, ParameterError
+from exochain.errors import ModelError, ParameterError, did_you_mean
 from exochain.models import _resources
 from exochain.models._xacro_check import check_document
 from exochain.models._xml import check_file, refuse_declarations
@@ -54,6 +54,7 @@ def render(path: Path, args: dict[str, object], *, trusted: bool = False) -> str
         accepted = ", ".join(sorted(known))
         raise ParameterError(
             f"unknown parameter {unknown[0]!r} for {path.name}; accepted: {accepted}"
+            + did_you_mean(unknown[0], known)
         )
     mappings = {name: format_value(value) for name, value in args.items()}
     if trusted:

@@ -29,7 +29,7 @@ import numpy as np
 import pinocchio as pin
 
 from exochain.chain import Chain
-from exochain.errors import ModelError, ParameterError
+from exochain.errors import ModelError, ParameterError, did_you_mean
 from exochain.models import _resources, _xacro
 from exochain.models._urdf_values import check_values
 from exochain.models.loading import build_chain, check_parameters, urdf_text
@@ -173,6 +173,7 @@ def _check_base_params(base: str, params: Mapping[str, float]) -> None:
         if name not in accepted:
             raise ParameterError(
                 f"unknown parameter {name!r} for base {base!r}; accepted: {', '.join(accepted)}"
+                + did_you_mean(name, accepted)
             )
     check_parameters(dict(params))
 

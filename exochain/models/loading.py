@@ -10,7 +10,7 @@ import numpy as np
 import pinocchio as pin
 
 from exochain.chain import Chain
-from exochain.errors import ModelError, ParameterError
+from exochain.errors import ModelError, ParameterError, did_you_mean
 from exochain.models import _meshes, _resources, _xacro
 from exochain.models._urdf_values import check_values
 from exochain.models._xml import check_file, parse_urdf_root
@@ -116,6 +116,7 @@ def builtin_path(name: str) -> Path:
         raise ModelError(
             f"unknown builtin model {name!r}; accepted: {', '.join(_resources.BUILTIN_MODELS)}, "
             "a .urdf or .urdf.xacro path, or a URDF string"
+            + did_you_mean(name, _resources.BUILTIN_MODELS)
         )
     return _resources.urdf_dir() / f"{name}.urdf.xacro"
 

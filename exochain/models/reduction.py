@@ -19,7 +19,7 @@ import numpy as np
 import pinocchio as pin
 
 from exochain.chain import Chain
-from exochain.errors import ModelError, ParameterError
+from exochain.errors import ModelError, ParameterError, did_you_mean
 from exochain.models._xml import parse_urdf_root
 from exochain.models.extensions import parse_extensions
 
@@ -164,6 +164,7 @@ def check_joint_names(
             raise ParameterError(
                 f"{what} names joint {name!r}, which {robot} does not have; its "
                 f"{'movable ' if what == 'keep' else 'lockable '}joints: {', '.join(joints)}"
+                + did_you_mean(name, joints)
             )
     if len(set(names)) != len(names):
         raise ParameterError(f"{what} names a joint twice: {list(names)}")

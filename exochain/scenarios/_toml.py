@@ -8,6 +8,8 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any, NoReturn
 
+from exochain.errors import did_you_mean
+
 
 class TomlReader:
     """Typed access to a parsed TOML document; every error names the file and the key.
@@ -79,7 +81,8 @@ class TomlReader:
         if not isinstance(value, str):
             self.fail(f"[{table}] {key}", f"expected a string, got {value!r}")
         if choices is not None and value not in choices:
-            self.fail(f"[{table}] {key}", f"{value!r}; accepted: {', '.join(choices)}")
+            accepted = ", ".join(choices) + did_you_mean(value, choices)
+            self.fail(f"[{table}] {key}", f"{value!r}; accepted: {accepted}")
         return value
 
     def number(self, table: str, key: str, *, positive: bool = False) -> float:
@@ -136,7 +139,8 @@ class TomlReader:
         for name, number in value.items():
             where = f"[{table}.{key}] {name}"
             if name not in accepted:
-                self.fail(where, f"unknown parameter; accepted: {', '.join(accepted)}")
+                known = ", ".join(accepted) + did_you_mean(name, accepted)
+                self.fail(where, f"unknown parameter; accepted: {known}")
             if isinstance(number, bool) or not isinstance(number, int | float):
                 self.fail(where, f"expected a finite number, got {number!r}")
             if not math.isfinite(number):

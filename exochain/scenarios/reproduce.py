@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from exochain._io import json_bytes, jsonable, make_folder, write_files
-from exochain.errors import ExochainError, ScenarioError
+from exochain.errors import ExochainError, ScenarioError, did_you_mean
 from exochain.output import playback
 from exochain.output.figures import phase_png, scenario_png
 from exochain.scenarios.scenario import available_scenarios, load_scenario
@@ -194,7 +194,10 @@ def select(only: Sequence[str] | None) -> tuple[str, ...]:
         return available
     unknown = [name for name in only if name not in available]
     if unknown:
-        raise ScenarioError(f"unknown scenario {unknown[0]!r}; available: {', '.join(available)}")
+        raise ScenarioError(
+            f"unknown scenario {unknown[0]!r}; available: {', '.join(available)}"
+            + did_you_mean(unknown[0], available)
+        )
     return tuple(name for name in available if name in set(only))
 
 

@@ -27,7 +27,7 @@ from pathlib import Path
 from typing import Any
 
 from exochain.analysis.sync import METHODS, SyncMode
-from exochain.errors import ExochainError, ScenarioError
+from exochain.errors import ExochainError, ScenarioError, did_you_mean
 from exochain.models import anthropometry
 from exochain.scenarios._toml import TomlReader
 from exochain.simulation import INTEGRATORS
@@ -209,7 +209,7 @@ def scenario_path(name_or_path: str | Path) -> Path:
     if not path.is_file():
         raise ScenarioError(
             f"unknown scenario {text!r}; available: {', '.join(available_scenarios())}, "
-            "or a .toml path"
+            "or a .toml path" + did_you_mean(text, available_scenarios())
         )
     return path
 

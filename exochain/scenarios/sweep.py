@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from exochain.analysis.sync import SyncMode, analyze
-from exochain.errors import ExochainError, ScenarioError
+from exochain.errors import ExochainError, ScenarioError, did_you_mean
 from exochain.forces import Relay, Spring, ViscousDamping
 from exochain.limits import check_memory
 from exochain.scenarios.scenario import FORCE_KINDS, SYMBOLS, Scenario
@@ -68,6 +68,7 @@ def resolve(scenario: Scenario, name: str) -> tuple[tuple[str, int], ...]:
                 f"sweep parameter {part!r} is unknown for {scenario.model}; accepted: a "
                 f"coordinate ({', '.join(scenario.coords)}), v0.COORD, a symbol "
                 f"({', '.join(symbols)}) or relay|damping|stiffness.COORD; join with '+'"
+                + did_you_mean(part, [*scenario.coords, *symbols])
             )
     return tuple(targets)
 

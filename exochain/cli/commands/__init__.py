@@ -1,7 +1,8 @@
 """The subcommands of ``exochain``: one module each, listed once in `COMMANDS`.
 
 A command module defines ``NAME``, ``HELP`` (its line in ``exochain --help``), ``DESCRIPTION``
-(of ``exochain NAME --help``, or None), ``configure(parser)``, which adds its options, and
+(of ``exochain NAME --help``, or None: then HELP), ``EXAMPLES`` (two or more command
+lines, shown under ``exochain NAME --help``), ``configure(parser)``, which adds its options, and
 ``handle(args)``, which runs it and returns the exit code (an `ExochainError` it raises is
 reported by `exochain.cli.main` as one line, exit code 1).
 """
@@ -20,6 +21,7 @@ class Command(Protocol):
     NAME: str
     HELP: str
     DESCRIPTION: str | None
+    EXAMPLES: tuple[str, ...]
 
     def configure(self, parser: argparse.ArgumentParser) -> None:
         """Add the command's arguments to its parser."""

@@ -11,7 +11,7 @@ from exochain._io import json_bytes, make_folder, write_files
 from exochain.analysis.modes import ModeAnalysis, normal_modes
 from exochain.chain import Chain
 from exochain.cli.options import TRUST_HELP, assignments, parse_params
-from exochain.errors import ExochainError, ScenarioError
+from exochain.errors import ExochainError, ScenarioError, did_you_mean
 from exochain.forces import Force, Spring, ViscousDamping
 from exochain.models import BUILTIN_MODELS
 from exochain.models.loading import load_model
@@ -27,6 +27,10 @@ DESCRIPTION: str | None = (
     "kinetic energy and (for a scenario) the initial state's amplitude in it now and at --at. "
     "With --out, write modes.json."
 )
+EXAMPLES: tuple[str, ...] = (
+    "exochain modes fig4",
+    "exochain modes model2 --set c_x=3000 --q phi1=0.1 --settle",
+)
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -40,14 +44,20 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help="a model parameter, or for a scenario a force symbol (c_x, k1, ...)",
     )
     parser.add_argument(
-        "--q", action="append", default=[], metavar="C=V", help="the configuration (default 0)"
+        "--q",
+        action="append",
+        default=[],
+        metavar="C=V",
+        help="the configuration, m or rad (default: 0)",
     )
     parser.add_argument(
         "--settle", action="store_true", help="at the equilibrium nearest --q (springs sag)"
     )
-    parser.add_argument("--at", type=float, help="amplitudes after this time, s (default t_end)")
+    parser.add_argument(
+        "--at", type=float, help="amplitudes after this time, s (default: the scenario's t_end)"
+    )
     parser.add_argument("--trust-xacro", action="store_true", help=TRUST_HELP)
-    parser.add_argument("--out", help="output folder for modes.json")
+    parser.add_argument("--out", help="output folder for modes.json (default: none written)")
 
 
 def handle(args: argparse.Namespace) -> int:
@@ -123,6 +133,7 @@ def _with_params(scenario: Scenario, params: dict[str, Any]) -> Scenario:
                 f"--set {name}: unknown for {scenario.name}; accepted: a model parameter "
                 f"({', '.join(sorted(model))}), a force symbol (c_x, k1, ...), a coordinate's "
                 "initial value (phi1, v0.phi1) or KIND.COORD"
+                + did_you_mean(name, [*model, *scenario.coords])
             ) from None
         for kind, index in targets:
             vectors[kind][index] = value
@@ -138,6 +149,7 @@ def _configuration(chain: Chain, values: dict[str, float]) -> list[float] | None
     if unknown:
         raise ExochainError(
             f"--q {unknown[0]}: {chain.name} has no such coordinate; accepted: {', '.join(names)}"
+            + did_you_mean(unknown[0], names)
         )
     return [values.get(name, 0.0) for name in names]
 

@@ -17,6 +17,10 @@ from exochain.simulation.trajectory import read_trajectory
 NAME = "play"
 HELP = "play a scenario or a trajectory .npz (of reproduce or run) in a browser"
 DESCRIPTION: str | None = None
+EXAMPLES: tuple[str, ...] = (
+    "exochain play fig3 --html fig3.html",
+    "exochain play exochain-output/fig2.npz --serve --open",
+)
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -27,8 +31,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
     where = parser.add_mutually_exclusive_group()
     where.add_argument("--html", metavar="OUT.html", help="write a page (default: ./NAME.html)")
     where.add_argument("--serve", action="store_true", help="serve on localhost until Ctrl-C")
-    parser.add_argument("--fps", type=float, default=30.0, help="frame rate (30)")
-    parser.add_argument("--speed", type=float, default=1.0, help="simulation seconds per second")
+    parser.add_argument("--fps", type=float, default=30.0, help="frame rate, frames per s")
+    parser.add_argument(
+        "--speed", type=float, default=1.0, help="simulated seconds per wall-clock second"
+    )
     parser.add_argument("--port", type=int, help="web port of --serve (default: the first free)")
     parser.add_argument("--open", action="store_true", help="open a browser (with --serve)")
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
 from exochain.chain import Chain
 from exochain.cli.options import TRUST_HELP, assignments, parse_params
@@ -18,8 +19,15 @@ NAME = "run"
 HELP = "simulate and analyse a limb URDF mounted on a base, or any model"
 DESCRIPTION: str | None = (
     "Simulate a chain and write NAME.json (summary, sync, comfort), NAME.npz "
-    "(trajectory) and NAME.png (figure) into --out."
+    "(trajectory) and NAME.png (figure) into --out. Without --q0, the legs start straight, the "
+    "pair at 0.3 and -0.25 rad, at rest; without --relay or --exo-relay no force drives the "
+    "chain (a warning says so)."
 )
+EXAMPLES: tuple[str, ...] = (
+    "exochain run --model model1 --relay phi1=5,phi2=5 --t-end 20 --out runs",
+    "exochain run --urdf human.urdf --keep LeftHip,RightHip --base slider --out runs",
+)
+DEFAULT_T_END = 10.0  # s
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -28,28 +36,80 @@ def configure(parser: argparse.ArgumentParser) -> None:
     source.add_argument("--urdf", help="a limb URDF (e.g. example-robot-data's human.urdf)")
     source.add_argument("--model", help="instead: model1 ... exo_strapped, or a .urdf.xacro path")
     source.add_argument(
-        "--keep", action="append", default=[], metavar="JOINTS", help="joints kept, comma-separated"
+        "--keep",
+        action="append",
+        default=[],
+        metavar="JOINTS",
+        help="joints kept movable, comma-separated, repeatable",
     )
-    source.add_argument("--base", choices=("slider", "planar", "fixed"), default="slider")
+    source.add_argument(
+        "--base",
+        choices=("slider", "planar", "fixed"),
+        default="slider",
+        help="what carries the limb: a horizontal slider, a planar base (x, y, rotation), none",
+    )
     source.add_argument("--up", default="auto", help="the limb's up axis: auto, x, y, z, -x ...")
-    source.add_argument("--limits", choices=("free", "urdf"), default="free")
     source.add_argument(
-        "--posture", action="append", default=[], metavar="J=V", help="a locked joint's value"
+        "--limits", choices=("free", "urdf"), default="free", help="joint limits: none, the URDF's"
     )
     source.add_argument(
-        "--set", action="append", default=[], metavar="NAME=VALUE", help="a model/base parameter"
+        "--posture",
+        action="append",
+        default=[],
+        metavar="J=V",
+        help="a locked joint's value, rad or m, repeatable",
+    )
+    source.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="a model/base parameter (kg, m, N/m ...), repeatable",
     )
     source.add_argument("--trust-xacro", action="store_true", help=TRUST_HELP)
     sim = parser.add_argument_group("simulation")
-    sim.add_argument("--relay", action="append", default=[], metavar="C=E", help="relay gains")
-    sim.add_argument("--exo-relay", metavar="E|J=E,...", help="the exoskeleton's relay gains")
-    sim.add_argument("--q0", action="append", default=[], metavar="C=V", help="initial value")
-    sim.add_argument("--v0", action="append", default=[], metavar="C=V", help="initial rate")
-    sim.add_argument("--t-end", type=float, default=10.0, help="duration, s")
+    sim.add_argument(
+        "--relay",
+        action="append",
+        default=[],
+        metavar="C=E",
+        help="relay gains E, N m (N for a translation), e.g. phi1=5,phi2=5",
+    )
+    sim.add_argument(
+        "--exo-relay",
+        metavar="E|J=E,...",
+        help="the exoskeleton's relay gains, N m: one for all its joints, or by joint",
+    )
+    sim.add_argument(
+        "--q0",
+        action="append",
+        default=[],
+        metavar="C=V",
+        help="initial value, rad or m (default: legs straight, the pair at 0.3, -0.25 rad)",
+    )
+    sim.add_argument(
+        "--v0",
+        action="append",
+        default=[],
+        metavar="C=V",
+        help="initial rate, rad/s or m/s (default: 0)",
+    )
+    sim.add_argument("--t-end", type=float, help=f"duration, s (default: {DEFAULT_T_END:g})")
     sim.add_argument("--dt", type=float, default=1e-3, help="time step, s")
-    sim.add_argument("--integrator", default="semi-implicit", choices=INTEGRATORS)
-    sim.add_argument("--coords", choices=("paper", "joint"), default="paper")
-    sim.add_argument("--pair", metavar="A,B", help="the two coordinates whose sync is measured")
+    sim.add_argument(
+        "--integrator", default="semi-implicit", choices=INTEGRATORS, help="the time stepper"
+    )
+    sim.add_argument(
+        "--coords",
+        choices=("paper", "joint"),
+        default="paper",
+        help="coordinates of --relay, --q0, --v0, --pair: paper (absolute angles) or joint",
+    )
+    sim.add_argument(
+        "--pair",
+        metavar="A,B",
+        help="the two coordinates whose sync is measured (default: the first two legs)",
+    )
     output = parser.add_argument_group("output")
     output.add_argument("--out", required=True, help="output folder")
     output.add_argument("--name", help="file stem (default: the chain's name)")
@@ -67,6 +127,7 @@ def handle(args: argparse.Namespace) -> int:
     pair = tuple(args.pair.split(",")) if args.pair else None
     if pair is not None and len(pair) != 2:
         raise ExochainError(f"--pair {args.pair!r}: accepted: two coordinates, A,B")
+    t_end = DEFAULT_T_END if args.t_end is None else args.t_end
     result = run(
         chain,
         out=args.out,
@@ -75,14 +136,14 @@ def handle(args: argparse.Namespace) -> int:
         v0=assignments("--v0", args.v0) or None,
         forces=forces,
         actuators=actuators,
-        t_end=args.t_end,
+        t_end=t_end,
         dt=args.dt,
         integrator=args.integrator,
         coords=args.coords,
         pair=pair,
         html=args.html,
     )
-    _report(chain, result, args.coords)
+    _report(chain, result, args)
     return 0
 
 
@@ -122,8 +183,30 @@ def _actuators(args: argparse.Namespace, chain: Chain) -> list[Force]:
     return [exo_relay(chain, gains)]
 
 
-def _report(chain: Chain, result: RunResult, coords: str) -> None:
-    print(f"{chain.name}: {chain.nv} DOF ({', '.join(chain.coordinate_names(coords))})")
+def _report_defaults(args: argparse.Namespace, result: RunResult) -> None:
+    """Print what the run chose for the user: the initial state, the forces, the duration."""
+    run_record = result.to_dict()["run"]
+    names = result.chain.coordinate_names(args.coords)
+    for option, key, unit in (("--q0", "q0", "rad or m"), ("--v0", "v0", "rad/s or m/s")):
+        if not getattr(args, key):
+            state = ", ".join(f"{n}={x:.4g}" for n, x in zip(names, run_record[key], strict=True))
+            print(f"{key} (default, no {option}; {unit}): {state}")
+    if not args.relay and not args.exo_relay:
+        forces = "; ".join(run_record["forces"]) or "none"
+        print(f"forces (default, no --relay): the model's own only: {forces}")
+    if args.t_end is None:
+        print(f"duration (default, no --t-end): {run_record['t_end']:g} s, dt {args.dt:g} s")
+    if not args.relay and not args.exo_relay:
+        print(
+            "exochain: warning: no force drives the chain (no --relay, no --exo-relay): it "
+            "moved from its initial state under gravity and its model's own forces only",
+            file=sys.stderr,
+        )
+
+
+def _report(chain: Chain, result: RunResult, args: argparse.Namespace) -> None:
+    print(f"{chain.name}: {chain.nv} DOF ({', '.join(chain.coordinate_names(args.coords))})")
+    _report_defaults(args, result)
     if result.pair is not None:
         mode = result.sync.mode.value if result.sync is not None else result.sync_error
         print(f"sync {result.pair[0]}, {result.pair[1]}: {mode}")

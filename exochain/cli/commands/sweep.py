@@ -12,6 +12,10 @@ from exochain.simulation import INTEGRATORS
 NAME = "sweep"
 HELP = "map the final synchronization mode over a grid of parameters"
 DESCRIPTION: str | None = None
+EXAMPLES: tuple[str, ...] = (
+    "exochain sweep fig3 --x c_x=10:10000:13:log --y k0=0.3:300:13:log",
+    "exochain sweep fig8 --x phi2=-0.3:0.3:9 --y phi4=-0.3:0.3:9 --t-end 30",
+)
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -23,12 +27,18 @@ def configure(parser: argparse.ArgumentParser) -> None:
         metavar="NAME=START:STOP:NUM[:log]",
         help="first axis, e.g. c_x=10:10000:13:log, phi1=-0.3:0.3:13 or E1+E2=0.2,0.5",
     )
-    parser.add_argument("--y", metavar="NAME=START:STOP:NUM[:log]", help="second axis")
-    parser.add_argument("--out", default=DEFAULT_OUT, metavar="DIR")
-    parser.add_argument("--t-end", type=float, help="duration of each run, s (the scenario's)")
-    parser.add_argument("--dt", type=float, default=2e-3, help="time step, s (0.002)")
-    parser.add_argument("--integrator", default="semi-implicit", choices=INTEGRATORS)
-    parser.add_argument("--threads", type=int, default=1, help="simulate_batch threads (1)")
+    parser.add_argument(
+        "--y", metavar="NAME=START:STOP:NUM[:log]", help="second axis (default: none, a line)"
+    )
+    parser.add_argument("--out", default=DEFAULT_OUT, metavar="DIR", help="output folder")
+    parser.add_argument(
+        "--t-end", type=float, help="duration of each run, s (default: the scenario's)"
+    )
+    parser.add_argument("--dt", type=float, default=2e-3, help="time step, s")
+    parser.add_argument(
+        "--integrator", default="semi-implicit", choices=INTEGRATORS, help="the time stepper"
+    )
+    parser.add_argument("--threads", type=int, default=1, help="simulate_batch threads")
 
 
 def handle(args: argparse.Namespace) -> int:

@@ -10,6 +10,7 @@ from exochain.models.files import regenerate
 NAME = "urdf"
 HELP = "render the builtin models' URDFs from their xacro"
 DESCRIPTION: str | None = None
+EXAMPLES: tuple[str, ...] = ("exochain urdf", "exochain urdf --check")
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
