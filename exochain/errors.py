@@ -50,5 +50,6 @@ def did_you_mean(word: str, choices: Iterable[str]) -> str:
 
     For the end of an error message that lists what is accepted (`difflib`'s ratio >= 0.6).
     """
-    close = difflib.get_close_matches(str(word), [str(c) for c in choices], n=1)
-    return f"; did you mean {close[0]!r}?" if close else ""
+    scored = [(difflib.SequenceMatcher(None, str(word), str(c)).ratio(), str(c)) for c in choices]
+    best = max(scored, key=lambda pair: pair[0], default=(0.0, ""))  # the first of equals
+    return f"; did you mean {best[1]!r}?" if best[0] >= 0.6 else ""

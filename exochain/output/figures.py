@@ -20,7 +20,7 @@ from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from exochain.analysis.phase import hilbert_phase, marker_phase, phase_difference, state_phase
+from exochain.analysis.phase import PHASES, phase_difference
 from exochain.analysis.sync import SyncMode, SyncResult
 from exochain.simulation.trajectory import Trajectory
 
@@ -57,7 +57,7 @@ class ScenarioLike(Protocol):
 
     @property
     def method(self) -> str:
-        """The phase method: ``state``, ``marker`` or ``hilbert``."""
+        """The phase method: a name of `exochain.analysis.phase.PHASES`."""
         ...
 
     @property
@@ -115,19 +115,14 @@ def png_bytes(figure: Figure, *, dpi: float = 100.0) -> bytes:
 def phase_series(run: RunLike, pair: tuple[str, str]) -> np.ndarray:
     """Phase difference of a pair over the record, deg, wrapped into [-90, 270), (n_t,).
 
-    Uses the scenario's phase method (``state``, ``marker`` or ``hilbert``); NaN where the
+    Uses the scenario's phase method (`exochain.analysis.phase.PHASES`); NaN where the
     method leaves the phase undefined.
     """
     t = np.asarray(run.trajectory.t)
     phases = []
     for name in pair:
         q, v = run.series(name)
-        if run.scenario.method == "state":
-            phases.append(state_phase(t, q, v))
-        elif run.scenario.method == "marker":
-            phases.append(marker_phase(t, q))
-        else:
-            phases.append(hilbert_phase(t, q))
+        phases.append(PHASES[run.scenario.method](t, q, v, trim=0.1))
     dphi = np.degrees(phase_difference(*phases))
     return np.where(dphi < -90.0, dphi + 360.0, dphi)
 

@@ -15,7 +15,13 @@ from exochain.errors import ExochainError, ScenarioError, did_you_mean
 from exochain.forces import Force, Spring, ViscousDamping
 from exochain.models import BUILTIN_MODELS
 from exochain.models.loading import load_model
-from exochain.scenarios.scenario import Scenario, available_scenarios, load_scenario
+from exochain.scenarios.scenario import (
+    FORCE_KINDS,
+    SYMBOLS,
+    Scenario,
+    available_scenarios,
+    load_scenario,
+)
 from exochain.scenarios.scenario_run import load_chain
 from exochain.scenarios.sweep import resolve
 
@@ -133,12 +139,16 @@ def _with_params(scenario: Scenario, params: dict[str, Any]) -> Scenario:
                 f"--set {name}: unknown for {scenario.name}; accepted: a model parameter "
                 f"({', '.join(sorted(model))}), a force symbol (c_x, k1, ...), a coordinate's "
                 "initial value (phi1, v0.phi1) or KIND.COORD"
-                + did_you_mean(name, [*model, *scenario.coords])
+                + did_you_mean(name, [*model, *scenario.coords, *_symbols(scenario)])
             ) from None
         for kind, index in targets:
             vectors[kind][index] = value
     changes: dict[str, Any] = {kind: tuple(values) for kind, values in vectors.items()}
     return dataclasses.replace(scenario, params=model, **changes)
+
+
+def _symbols(scenario: Scenario) -> list[str]:
+    return [s for kind in FORCE_KINDS for s in SYMBOLS[scenario.model][kind] if s]
 
 
 def _configuration(chain: Chain, values: dict[str, float]) -> list[float] | None:
