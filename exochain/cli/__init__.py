@@ -126,6 +126,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if interrupts.count:  # Ctrl-C while the libraries loaded
             raise KeyboardInterrupt
         args = parser(COMMANDS).parse_args(argv)
+        args.argv = list(sys.argv[1:] if argv is None else argv)  # what the run files record
         handle: Callable[[argparse.Namespace], int] = args.handle
         return handle(args)
     except ExochainError as exc:

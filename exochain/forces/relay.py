@@ -12,6 +12,12 @@ from exochain.errors import ParameterError
 from exochain.forces.base import UNBOUND, Force, RelayLaw, input_repr, per_coordinate
 
 SMOOTHINGS = (None, "tanh", "saturation")
+AT_REST = (
+    "sign(0): a relay whose coordinate is at rest pushes along the net acceleration the rest "
+    "of the system gives that coordinate (the limit of the smoothed relay as its width goes "
+    "to 0), and not at all if that is 0 too"
+)
+"""The relay-at-rest rule every integrator applies, recorded with every run (``meta``)."""
 
 
 class Relay(Force):

@@ -12,7 +12,8 @@ For every scenario NAME, `reproduce` writes into the output folder
   rebuilds the chain;
 - ``NAME.html``: a self-contained meshcat playback with the phase difference as overlay;
 
-and ``summary.json``, the table's rows. A scenario's files are computed first, then written
+and ``summary.json``, the table's rows, and ``summary.md``, the table (`format_table`) as
+``exochain reproduce`` prints it. A scenario's files are computed first, then written
 together (`exochain._io.write_files`: each to a temporary, renamed in the order npz, png, html,
 json), ``summary.json`` after every scenario's: a failure leaves the files of the scenarios
 before it, complete, and nothing of its own; a kill leaves no half-written file, and the next
@@ -30,6 +31,7 @@ from typing import Any
 
 from exochain._io import json_bytes, jsonable, make_folder, write_files
 from exochain.errors import ExochainError, ScenarioError, did_you_mean
+from exochain.forces.relay import AT_REST
 from exochain.output import playback
 from exochain.output.figures import phase_png, scenario_png
 from exochain.scenarios.scenario import available_scenarios, load_scenario
@@ -45,6 +47,8 @@ SUMMARY_KEYS = (
     "locking_value",
     "time_to_sync_s",
     "agrees",
+    "g",
+    "relay_at_rest",
 )
 
 
@@ -63,6 +67,8 @@ class Row:
         locking_value: The locking value R (None if decayed).
         time_to_sync_s: The time to synchronization, s (None if not synchronized at the end).
         agrees: Whether every part of the claim holds.
+        g: Gravitational acceleration of the run, m/s^2.
+        relay_at_rest: The relay-at-rest rule of the run (`exochain.forces.relay.AT_REST`).
     """
 
     figure: str
@@ -75,6 +81,8 @@ class Row:
     locking_value: float | None
     time_to_sync_s: float | None
     agrees: bool
+    g: float
+    relay_at_rest: str = AT_REST
 
     @classmethod
     def from_run(cls, run: ScenarioRun) -> Row:
@@ -91,6 +99,7 @@ class Row:
             locking_value=jsonable(s.locking_value),
             time_to_sync_s=jsonable(s.time_to_sync_s),
             agrees=run.agrees,
+            g=run.chain.g,
         )
 
     def to_dict(self) -> dict[str, Any]:
@@ -148,6 +157,9 @@ def record(run: ScenarioRun) -> dict[str, Any]:
         "t_end": scenario.t_end,
         "integrator": scenario.integrator,
         "record_every": scenario.record_every,
+        "g": run.chain.g,
+        "relay_at_rest": AT_REST,
+        "model_forces": False,  # the model file's own passive forces are left out
         "forces": "Q_i = relay_i sign(q_i') - damping_i q_i' - stiffness_i q_i (paper coordinates)",
         "analysis": {
             "pair": list(scenario.pair),
@@ -255,5 +267,6 @@ def reproduce(
                 if str(exc).startswith(name):
                     raise
                 raise type(exc)(f"{name}: {exc}") from None  # the same kind, e.g. OutputError
-    write_files(folder, {"summary.json": json_bytes([row.to_dict() for row in rows])})
+    summary = json_bytes([row.to_dict() for row in rows])
+    write_files(folder, {"summary.json": summary, "summary.md": f"{format_table(rows)}\n".encode()})
     return rows

@@ -58,6 +58,8 @@ class RunResult:
         sync_error: Why ``sync`` is None, if it is.
         comfort: The comfort measures of a human-plus-exoskeleton chain, else None.
         files: Paths written, by kind (``json``, ``npz``, ``png``, ``html``).
+        command: The command line that ran it (``exochain run ...``), None from Python: with
+            the files, what redoes the run.
     """
 
     name: str
@@ -68,6 +70,7 @@ class RunResult:
     sync_error: str | None
     comfort: Comfort | None
     files: Mapping[str, Path]
+    command: tuple[str, ...] | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """Return the summary written to ``NAME.json``."""
@@ -83,7 +86,16 @@ class RunResult:
                 "total_mass_kg": total_mass(chain),
             },
             "run": {
-                k: traj.meta.get(k) for k in ("integrator", "dt", "t_end", "record_every", "forces")
+                k: traj.meta.get(k)
+                for k in (
+                    "integrator",
+                    "dt",
+                    "t_end",
+                    "record_every",
+                    "forces",
+                    "g",
+                    "relay_at_rest",
+                )
             }
             | {"q0": _list(_series(traj)[0][0]), "v0": _list(_series(traj)[1][0])},
             "sync": None
@@ -95,6 +107,7 @@ class RunResult:
             },
             "comfort": None if self.comfort is None else self.comfort.to_dict(),
             "files": {k: p.name for k, p in self.files.items()},
+            "command": None if self.command is None else list(self.command),
         }
 
 
@@ -150,6 +163,7 @@ def run(
     pair: tuple[str, str] | None = None,
     method: str = "fundamental",
     html: bool = False,
+    command: Sequence[str] | None = None,
 ) -> RunResult:
     """Simulate ``chain``, analyse the run and write its files into ``out``.
 
@@ -169,6 +183,7 @@ def run(
         pair: Two coordinates whose synchronization is measured (default: `default_pair`).
         method: The phase method of `exochain.analysis.sync.analyze`.
         html: Also write ``NAME.html``, the playback with the figure as overlay.
+        command: The command line that asked for the run, recorded in ``NAME.json``.
 
     Returns:
         The `RunResult`.
@@ -208,7 +223,8 @@ def run(
     data = {"npz": traj.npz_bytes(chain=chain), "png": _figure(traj, names, pair, title=stem)}
     if html:
         data["html"] = page(chain, traj, overlay=data["png"]).encode("utf-8")
-    result = RunResult(stem, chain, traj, pair, sync_result, sync_error, exo, paths)
+    recorded = None if command is None else tuple(command)
+    result = RunResult(stem, chain, traj, pair, sync_result, sync_error, exo, paths, recorded)
     data["json"] = json_bytes(result.to_dict())
     write_files(folder, {paths[kind].name: data[kind] for kind in kinds})
     return result

@@ -17,6 +17,7 @@ import pinocchio as pin
 from exochain.chain import Chain, check_coords
 from exochain.errors import ParameterError
 from exochain.forces import Force
+from exochain.forces.relay import AT_REST
 from exochain.limits import check_memory
 from exochain.simulation.guard import Guard
 from exochain.simulation.integrators import Integrator, Records, Run, integrator_for
@@ -159,6 +160,8 @@ def run(
         "chain": chain.name,
         "source": chain.source,
         "params": dict(chain.params),
+        "g": chain.g,  # m/s^2
+        "relay_at_rest": AT_REST,
         "forces": [repr(f) for f in system.forces],
         "integrator": integrator.name,
         "path": path,

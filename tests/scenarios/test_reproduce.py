@@ -16,9 +16,12 @@ import exochain.output.server
 import exochain.scenarios.scenario
 from exochain.cli import main
 from exochain.errors import PlaybackError
+from exochain.forces import Relay, Spring, ViscousDamping
+from exochain.forces.relay import AT_REST
 from exochain.scenarios.reproduce import SUMMARY_KEYS
 from exochain.scenarios.scenario import load_scenario, scenario_dir
 from exochain.scenarios.scenario_run import run_scenario
+from exochain.simulation.api import simulate
 from exochain.simulation.trajectory import Trajectory, read_trajectory
 
 ONLY = ("fig2", "fig4")
@@ -57,7 +60,7 @@ def reproduced(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str, str
 def test_every_file_is_written(reproduced: tuple[Path, str, str]) -> None:
     out, _, _ = reproduced
     expected = {f"{n}.{ext}" for n in ONLY for ext in ("png", "json", "npz", "html")}
-    assert {p.name for p in out.iterdir()} == expected | {"summary.json"}
+    assert {p.name for p in out.iterdir()} == expected | {"summary.json", "summary.md"}
     for name in ONLY:
         assert (out / f"{name}.png").read_bytes().startswith(PNG)
         html = (out / f"{name}.html").read_text()
@@ -108,6 +111,43 @@ def test_npz_is_the_trajectory_file_with_its_chain(reproduced: tuple[Path, str, 
         np.testing.assert_allclose(traj.q_paper[0], run.scenario.q0, atol=1e-15)
         assert traj.paper_names == ("x", "phi1", "phi2")
         assert traj.meta["scenario"] == name and traj.meta["integrator"] == "semi-implicit"
+
+
+def test_summary_md_is_the_printed_table(reproduced: tuple[Path, str, str]) -> None:
+    out, stdout, _ = reproduced
+    assert (out / "summary.md").read_text() == stdout
+    assert stdout.startswith("| figure | model |") and stdout.count("\n") == 2 + len(ONLY)
+
+
+def test_a_run_is_redone_from_its_files_alone(reproduced: tuple[Path, str, str]) -> None:
+    # NAME.npz carries the chain (URDF text, parameters, g), NAME.json the forces, the start,
+    # the run options, g and the relay-at-rest rule: enough to run it again, bit for bit.
+    out, _, _ = reproduced
+    for name in ONLY:
+        data = json.loads((out / f"{name}.json").read_text())
+        chain, saved = read_trajectory(out / f"{name}.npz")
+        assert chain.g == data["g"] == saved.meta["g"] == 9.81
+        assert data["relay_at_rest"] == saved.meta["relay_at_rest"] == AT_REST
+        assert data["model_forces"] is False
+        forces = [
+            Relay(data["relay"], coords="paper"),
+            ViscousDamping(data["damping"], coords="paper"),
+            Spring(data["stiffness"], coords="paper"),
+        ]
+        again = simulate(
+            chain,
+            data["q0"],
+            data["v0"],
+            forces=forces,
+            t_end=data["t_end"],
+            dt=data["dt"],
+            integrator=data["integrator"],
+            coords="paper",
+            model_forces=data["model_forces"],
+            record_every=data["record_every"],
+        )
+        np.testing.assert_array_equal(again.q, saved.q)
+        np.testing.assert_array_equal(again.v_paper, saved.v_paper)
 
 
 def test_summary_is_the_table(reproduced: tuple[Path, str, str]) -> None:
@@ -240,6 +280,7 @@ def test_no_html_and_check(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> N
         "fig4.npz",
         "fig4.png",
         "summary.json",
+        "summary.md",
     ]
 
 

@@ -196,3 +196,24 @@ def test_three_concurrent_runs_into_one_folder_all_succeed(tmp_path: Path) -> No
     summary = json.loads((tmp_path / "model1.json").read_text())
     assert summary["files"] == {"npz": "model1.npz", "png": "model1.png", "json": "model1.json"}
     assert read_trajectory(tmp_path / "model1.npz")[1].t[-1] == pytest.approx(2.0)
+
+
+def test_cli_run_is_redone_from_its_files(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    # NAME.json records the command line, g and the relay-at-rest rule; NAME.npz the chain.
+    argv = ["run", "--model", "model1", "--relay", "phi1=5,phi2=5", "--t-end", "3"]
+    assert main([*argv, "--out", str(tmp_path / "a")]) == 0
+    data = json.loads((tmp_path / "a" / "model1.json").read_text())
+    assert data["command"] == ["exochain", *argv, "--out", str(tmp_path / "a")]
+    assert data["run"]["g"] == 9.81 and "net acceleration" in data["run"]["relay_at_rest"]
+    command = data["command"]
+    command[command.index("--out") + 1] = str(tmp_path / "b")
+    assert main(command[1:]) == 0
+    capsys.readouterr()
+    (chain_a, first), (chain_b, second) = (
+        read_trajectory(tmp_path / name / "model1.npz") for name in ("a", "b")
+    )
+    assert chain_a.urdf == chain_b.urdf and chain_a.g == first.meta["g"] == 9.81
+    np.testing.assert_array_equal(first.q, second.q)
+    np.testing.assert_array_equal(first.v, second.v)

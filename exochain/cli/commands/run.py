@@ -142,6 +142,7 @@ def handle(args: argparse.Namespace) -> int:
         coords=args.coords,
         pair=pair,
         html=args.html,
+        command=["exochain", *args.argv],
     )
     _report(chain, result, args)
     return 0
