@@ -16,8 +16,10 @@ from pathlib import Path
 import numpy as np
 
 from exochain._io import make_folder, to_json, write_files
+from exochain.forces.relay import AT_REST
 from exochain.output.figures import png_bytes
 from exochain.scenarios.scenario import FORCE_KINDS
+from exochain.scenarios.scenario_run import load_chain
 from exochain.scenarios.sweep import MODES, Axis, SweepResult
 
 COLORS = ("#2b6cb0", "#e07b39", "#6aa84f", "#bbbbbb", "#f1e6b8", "#222222", "#ffffff")
@@ -115,6 +117,9 @@ def save(result: SweepResult, out: str | Path) -> dict[str, Path]:
         "t_end": result.t_end,
         "dt": result.dt,
         "integrator": result.integrator,
+        "g": load_chain(result.scenario).g,  # m/s^2, the scenario's model's
+        "relay_at_rest": AT_REST,
+        "method": result.scenario.method,
         "modes": MODES,
     }
     buffer = io.BytesIO()

@@ -93,7 +93,7 @@ def handle(args: argparse.Namespace) -> int:
     )
     _report(analysis, at)
     if args.out is not None:
-        summary = {**analysis.to_dict(), "at": at}
+        summary = {**analysis.to_dict(), "at": at, "g": chain.g}  # relays are left out
         if at is not None:
             summary["amplitudes_at"] = [m.amplitude(at) for m in analysis.modes]
         files = write_files(make_folder(args.out), {"modes.json": json_bytes(summary)})
