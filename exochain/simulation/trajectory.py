@@ -18,7 +18,7 @@ import numpy as np
 from exochain._io import atomic_path, to_json, write_text
 from exochain.chain import Chain
 from exochain.errors import ParameterError
-from exochain.simulation import trajectory_file
+from exochain.simulation import motion_file, trajectory_file
 from exochain.simulation.trajectory_file import ARRAYS as _ARRAYS
 
 
@@ -187,6 +187,32 @@ class Trajectory:
         for row in np.column_stack([self.t, q, v]):
             writer.writerow([repr(float(x)) for x in row])
         return write_text(path, text.getvalue())
+
+    def to_sto(
+        self, path: str | Path, *, chain: Chain, coords: str = "joint", name: str | None = None
+    ) -> Path:
+        """Write the coordinates of a single run as an OpenSim motion file, atomically.
+
+        ``.sto`` and ``.mot`` get OpenSim's storage format (`exochain.simulation.motion_file`:
+        a header with ``inDegrees=yes``, a time column, angles in degrees, translations in
+        metres), ``.csv`` the same columns comma-separated.
+
+        Args:
+            path: The file, ending in ``.sto``, ``.mot`` or ``.csv``.
+            chain: The chain it was recorded on (which coordinates are angles).
+            coords: ``"joint"`` (OpenSim's coordinates are joint angles) or ``"paper"``.
+            name: The file's first line (default: the chain's name).
+
+        Raises:
+            ParameterError: A batch, another suffix, a bad ``coords``.
+            OutputError: ``path`` cannot be written.
+        """
+        if self.batch_size is not None:
+            raise ParameterError("to_sto writes a single run; index the batch first: traj[i]")
+        text = motion_file.file_text(
+            path, chain, self.t, self.q, self.q_paper, coords=coords, name=name
+        )
+        return write_text(path, text)
 
     def __repr__(self) -> str:
         shape = "x".join(str(s) for s in self.q.shape)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import argparse
 from typing import Protocol
 
-from exochain.cli.commands import equations, modes, play, reproduce, run, sweep, urdf
+from exochain.cli.commands import equations, export, modes, play, reproduce, run, sweep, urdf
 
 
 class Command(Protocol):
@@ -32,4 +32,4 @@ class Command(Protocol):
         ...
 
 
-COMMANDS: tuple[Command, ...] = (equations, urdf, run, reproduce, sweep, play, modes)
+COMMANDS: tuple[Command, ...] = (equations, urdf, run, reproduce, sweep, play, modes, export)

@@ -1,0 +1,179 @@
+"""Motion files: a single run's coordinates over time, for OpenSim and spreadsheets.
+
+`motion_text` writes OpenSim's storage format (``.sto``; ``.mot`` files are the same
+format), as OpenSim's ``Storage`` reads it::
+
+    exochain model1                   the name
+    version=1
+    nRows=1001                        the samples
+    nColumns=4                        time and the coordinates
+    inDegrees=yes
+    endheader
+    time<TAB>base_x<TAB>hip_a ...     the column labels
+    0<TAB>0<TAB>17.18873385 ...       one row per sample, tab-separated
+
+The coordinates are the chain's joint coordinates (OpenSim's coordinates are joint angles) or
+its paper coordinates: angles in degrees (a continuous joint's unwrapped over time),
+translations in metres, times in seconds, each value to `DIGITS` significant digits. The
+``csv`` form has the same columns, comma-separated, after one row of labels. `read_motion`
+reads either form back.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from exochain.chain import Chain
+from exochain.errors import ParameterError
+
+FORMATS = ("sto", "mot", "csv")
+DIGITS = 10  # significant digits of every value
+
+
+@dataclass(frozen=True)
+class Motion:
+    """A motion table read back: its header's entries, column labels and values.
+
+    Attributes:
+        header: ``name`` and the ``key=value`` lines of a storage file ({} for csv).
+        labels: ``time`` and the coordinate names.
+        values: (nRows, nColumns) the table, s, deg and m.
+    """
+
+    header: dict[str, str]
+    labels: tuple[str, ...]
+    values: np.ndarray
+
+
+def is_angle(chain: Chain, coords: str) -> tuple[bool, ...]:
+    """Per coordinate of ``coords``, whether it is an angle (else a translation)."""
+    if coords == "paper":
+        return chain.paper.is_angle
+    model = chain.model
+    kinds = []
+    for j in range(1, model.njoints):
+        kind = model.joints[j].shortname()
+        prismatic = "Prismatic" in kind or kind in ("JointModelPX", "JointModelPY", "JointModelPZ")
+        kinds += [not prismatic] * model.nvs[j]
+    return tuple(kinds)
+
+
+def coordinates(
+    chain: Chain, q: np.ndarray, q_paper: np.ndarray | None, coords: str
+) -> tuple[tuple[str, ...], np.ndarray]:
+    """The coordinate names and their values over time, (n_t, n), deg for angles, m else.
+
+    Args:
+        chain: The chain the run was recorded on.
+        q: (n_t, nq) joint configurations.
+        q_paper: (n_t, nv) paper coordinates, or None (a non-planar chain).
+        coords: ``"joint"`` or ``"paper"``.
+
+    Raises:
+        ParameterError: A bad ``coords``, or ``"paper"`` without paper coordinates.
+        CoordinatesError: A joint with several degrees of freedom.
+    """
+    if coords == "paper" and q_paper is not None:
+        values = np.array(q_paper, dtype=float)
+    elif coords == "joint":
+        values = np.unwrap(chain.angles(q), axis=0)  # continuous joints: no jump at +-180 deg
+    else:
+        raise ParameterError(f"coords={coords!r}: accepted: 'joint', or 'paper' for a planar chain")
+    angle = np.array(is_angle(chain, coords))
+    values[:, angle] = np.degrees(values[:, angle])
+    return chain.coordinate_names(coords), values
+
+
+def motion_text(
+    name: str, t: np.ndarray, names: Sequence[str], values: np.ndarray, *, form: str = "sto"
+) -> str:
+    """The motion table as text: OpenSim's storage format (``sto``, ``mot``) or ``csv``.
+
+    Args:
+        name: The first line of a storage file (e.g. the run's name); one line.
+        t: (n_t,) times, s.
+        names: The coordinates' names.
+        values: (n_t, n) their values (deg, m).
+        form: One of `FORMATS`.
+    """
+    if form not in FORMATS:
+        raise ParameterError(f"format {form!r}: accepted: {', '.join(FORMATS)}")
+    table = np.column_stack([t, values])
+    labels = ["time", *names]
+    text = io.StringIO()
+    if form == "csv":
+        writer = csv.writer(text, lineterminator="\n")
+        writer.writerow(labels)
+        writer.writerows([f"{x:.{DIGITS}g}" for x in row] for row in table)
+        return text.getvalue()
+    rows, columns = table.shape
+    head = [" ".join(name.split()), "version=1", f"nRows={rows}", f"nColumns={columns}"]
+    text.write("\n".join([*head, "inDegrees=yes", "endheader", "\t".join(labels)]) + "\n")
+    for row in table:
+        text.write("\t".join(f"{x:.{DIGITS}g}" for x in row) + "\n")
+    return text.getvalue()
+
+
+def read_motion(text: str) -> Motion:
+    """Parse a motion table `motion_text` wrote (storage or csv).
+
+    Raises:
+        ParameterError: The header's counts disagree with the table, or a value is not a number.
+    """
+    lines = text.splitlines()
+    header: dict[str, str] = {}
+    if "endheader" in lines:
+        end = lines.index("endheader")
+        header["name"] = lines[0]
+        header |= dict(line.split("=", 1) for line in lines[1:end] if "=" in line)
+        rows = [line.split("\t") for line in lines[end + 1 :] if line]
+    else:
+        rows = list(csv.reader(lines))
+    labels, body = tuple(rows[0]), rows[1:]
+    try:
+        values = np.array(body, dtype=float).reshape(len(body), len(labels))
+    except ValueError:
+        raise ParameterError(
+            "motion table: a row is not as long as the labels, or not numbers"
+        ) from None
+    counts = (header.get("nRows"), header.get("nColumns"))
+    if header and counts != (str(values.shape[0]), str(values.shape[1])):
+        raise ParameterError(f"motion table: header says {counts}, the table is {values.shape}")
+    return Motion(header, labels, values)
+
+
+def file_text(
+    path: str | Path,
+    chain: Chain,
+    t: np.ndarray,
+    q: np.ndarray,
+    q_paper: np.ndarray | None,
+    *,
+    coords: str = "joint",
+    name: str | None = None,
+) -> str:
+    """The text of the motion file ``path``, whose suffix (`FORMATS`) names the form.
+
+    Args:
+        path: The file, ending in ``.sto``, ``.mot`` or ``.csv``.
+        chain: The chain the run was recorded on.
+        t: (n_t,) times, s.
+        q: (n_t, nq) joint configurations.
+        q_paper: (n_t, nv) paper coordinates, or None.
+        coords: ``"joint"`` or ``"paper"``.
+        name: The storage file's first line (default: the chain's name).
+
+    Raises:
+        ParameterError: Another suffix, a bad ``coords``.
+    """
+    form = Path(path).suffix.removeprefix(".")
+    if form not in FORMATS:
+        raise ParameterError(f"motion file {str(path)!r}: accepted: a .sto, .mot or .csv path")
+    names, values = coordinates(chain, q, q_paper, coords)
+    return motion_text(name or chain.name, t, names, values, form=form)
