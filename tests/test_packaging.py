@@ -15,7 +15,18 @@ import exochain
 ROOT = Path(__file__).resolve().parent.parent
 
 
-FIGURES = ("fig2", "fig3", "fig4", "fig5ab", "fig5cd", "fig6", "fig8", "fig9", "fig10")
+FIGURES = (
+    "fig2",
+    "fig3",
+    "fig4",
+    "fig5ab",
+    "fig5cd",
+    "fig6",
+    "fig8",
+    "fig9",
+    "fig10",
+    "fig10_joint",
+)
 
 
 @pytest.fixture(scope="module")

@@ -149,6 +149,7 @@ def record(run: ScenarioRun) -> dict[str, Any]:
         "params": scenario.paper_params(),
         "coords": list(scenario.coords),
         "relay": list(scenario.relay),
+        "relay_coords": scenario.relay_coords,
         "damping": list(scenario.damping),
         "stiffness": list(scenario.stiffness),
         "q0": list(scenario.q0),
@@ -160,7 +161,10 @@ def record(run: ScenarioRun) -> dict[str, Any]:
         "g": run.chain.g,
         "relay_at_rest": AT_REST,
         "model_forces": False,  # the model file's own passive forces are left out
-        "forces": "Q_i = relay_i sign(q_i') - damping_i q_i' - stiffness_i q_i (paper coordinates)",
+        "forces": (
+            "Q_i = relay_i sign(q_i') - damping_i q_i' - stiffness_i q_i (paper coordinates; "
+            "the relay in relay_coords: joint = on the joint coordinates, q_i' relative)"
+        ),
         "analysis": {
             "pair": list(scenario.pair),
             "method": scenario.method,

@@ -9,7 +9,9 @@ synchronization is measured and the paper's claim about it. The builtin scenario
     [figure]   label, title
     [model]    name, preset ("paper", "distributed", "equivalent"), mass, height, sex,
                optional [model.overrides] (parameters by symbol, e.g. m0 = 60.0)
-    [forces]   coords (optional check), relay, damping, stiffness
+    [forces]   coords (optional check), relay, damping, stiffness, optional relay_coords
+               ("paper": on the absolute angles, the paper's; "joint": between a link and its
+               parent, with the reaction on the parent, as a joint actuator acts)
     [initial]  q0, v0 (paper coordinates)
     [run]      t_end, dt, integrator, optional record_every
     [analysis] pair, optional also (more pairs), method, window
@@ -66,7 +68,7 @@ PRESETS = {
 _KEYS = {
     "figure": {"label", "title"},
     "model": {"name", "preset", "mass", "height", "sex", "overrides"},
-    "forces": {"coords", *FORCE_KINDS},
+    "forces": {"coords", "relay_coords", *FORCE_KINDS},
     "initial": {"q0", "v0"},
     "run": {"t_end", "dt", "integrator", "record_every"},
     "analysis": {"pair", "also", "method", "window"},
@@ -80,7 +82,8 @@ _KEYS = {
         "min_amplitude_fraction",
     },
 }
-_OPTIONAL = {"overrides", "coords", "record_every", "also", "window", "note"}
+_OPTIONAL = {"overrides", "coords", "relay_coords", "record_every", "also", "window", "note"}
+RELAY_COORDS = ("paper", "joint")
 _OPTIONAL |= {k for k in _KEYS["claim"] if k.startswith(("max_", "min_"))}
 
 
@@ -124,7 +127,11 @@ class Scenario:
             ``com``, ``gyr``) with the overrides applied.
         source: The preset's rule and tables.
         coords: The paper coordinates.
-        relay: ``E_i`` per paper coordinate, N m (N for a base translation).
+        relay: ``E_i`` per paper coordinate, N m (N for a base translation); with
+            ``relay_coords="joint"`` per joint coordinate (the same order: the relay of
+            ``phi1`` then acts on its joint, ``phi1 - phi`` for a leg on a rotating base).
+        relay_coords: ``"paper"`` (the paper's relays on absolute angles, no reaction on the
+            base) or ``"joint"`` (torques between each link and its parent).
         damping: ``k_i`` per paper coordinate, N m s/rad (N s/m).
         stiffness: ``c_i`` per paper coordinate, N m/rad (N/m).
         q0: Initial paper coordinates, m and rad.
@@ -153,6 +160,7 @@ class Scenario:
     relay: tuple[float, ...]
     damping: tuple[float, ...]
     stiffness: tuple[float, ...]
+    relay_coords: str = "paper"
     q0: tuple[float, ...]
     v0: tuple[float, ...]
     t_end: float
@@ -256,6 +264,11 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
         relay=r.vector("forces", "relay", coords),
         damping=r.vector("forces", "damping", coords),
         stiffness=r.vector("forces", "stiffness", coords),
+        relay_coords=(
+            r.text("forces", "relay_coords", RELAY_COORDS)
+            if r.get("forces", "relay_coords") is not None
+            else "paper"
+        ),
         q0=r.vector("initial", "q0", coords),
         v0=r.vector("initial", "v0", coords),
         t_end=t_end,

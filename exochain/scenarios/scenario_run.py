@@ -76,7 +76,7 @@ def simulate_scenario(scenario: Scenario, chain: Chain | None = None) -> Traject
     if chain.paper.names != scenario.coords:
         raise ScenarioError(f"{scenario.name}: {chain.name} has coordinates {chain.paper.names}")
     forces = [
-        Relay(list(scenario.relay), coords="paper"),
+        Relay(list(scenario.relay), coords=scenario.relay_coords),
         ViscousDamping(list(scenario.damping), coords="paper"),
         Spring(list(scenario.stiffness), coords="paper"),
     ]

@@ -188,7 +188,7 @@ def sweep(
             arrays["q0"],
             arrays["v0"],
             forces=[
-                Relay(arrays["relay"]),
+                Relay(arrays["relay"], coords=scenario.relay_coords),
                 ViscousDamping(arrays["damping"]),
                 Spring(arrays["stiffness"]),
             ],

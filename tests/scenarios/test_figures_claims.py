@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 
+import numpy as np
 import pytest
 
 from exochain.analysis.sync import SyncMode
@@ -17,7 +18,7 @@ from exochain.scenarios.scenario import available_scenarios, load_scenario
 from exochain.scenarios.scenario_run import ScenarioRun, run_scenario
 
 FAST = ("fig2", "fig4", "fig5ab", "fig6")
-SLOW = ("fig3", "fig5cd", "fig8", "fig9", "fig10")
+SLOW = ("fig3", "fig5cd", "fig8", "fig9", "fig10", "fig10_joint")
 
 
 def check_claim(run: ScenarioRun) -> None:
@@ -85,3 +86,19 @@ def test_in_phase_needs_the_lightly_damped_base() -> None:
     scenario = load_scenario("fig3")
     damped = dataclasses.replace(scenario, damping=(100.0, *scenario.damping[1:]))
     assert run_scenario(damped).sync.mode is SyncMode.ANTI_PHASE
+
+
+@pytest.mark.slow
+def test_fig10s_hip_actuators_turn_the_base_but_keep_the_anti_phase() -> None:
+    # fig10's relays act on absolute angles (eq 21): nothing turns the base, which stays at
+    # rest. As hip torques (fig10_joint) their reactions turn it, slightly: in anti-phase the
+    # two legs' reactions are opposite.
+    paper, joint = run_scenario("fig10"), run_scenario("fig10_joint")
+    assert (paper.scenario.relay_coords, joint.scenario.relay_coords) == ("paper", "joint")
+    base, _ = paper.series("phi")
+    assert np.abs(base).max() < 1e-12
+    turning, _ = joint.series("phi")
+    late = joint.trajectory.t > 40.0
+    assert 1e-3 < np.ptp(turning[late]) / 2 < 1e-2  # rad: about 0.2 deg
+    assert joint.sync.mode is paper.sync.mode is SyncMode.ANTI_PHASE
+    assert joint.sync.phase_difference_deg == pytest.approx(paper.sync.phase_difference_deg, abs=1)

@@ -130,7 +130,7 @@ def test_a_run_is_redone_from_its_files_alone(reproduced: tuple[Path, str, str])
         assert data["relay_at_rest"] == saved.meta["relay_at_rest"] == AT_REST
         assert data["model_forces"] is False
         forces = [
-            Relay(data["relay"], coords="paper"),
+            Relay(data["relay"], coords=data["relay_coords"]),
             ViscousDamping(data["damping"], coords="paper"),
             Spring(data["stiffness"], coords="paper"),
         ]

@@ -25,7 +25,18 @@ from exochain.scenarios.scenario import (
 from exochain.scenarios.scenario_run import load_chain, measure, run_scenario, simulate_scenario
 from exochain.simulation.trajectory import Trajectory
 
-FIGURES = ("fig2", "fig3", "fig4", "fig5ab", "fig5cd", "fig6", "fig8", "fig9", "fig10")
+FIGURES = (
+    "fig2",
+    "fig3",
+    "fig4",
+    "fig5ab",
+    "fig5cd",
+    "fig6",
+    "fig8",
+    "fig9",
+    "fig10",
+    "fig10_joint",
+)
 
 SHORT = """
 [figure]
