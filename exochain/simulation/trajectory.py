@@ -132,12 +132,16 @@ class Trajectory:
         np.savez_compressed(buffer, **self._file_arrays(chain))
         return buffer.getvalue()
 
-    def _file_arrays(self, chain: Chain | None) -> dict[str, Any]:
-        if chain is not None and (self.q.shape[-1], self.v.shape[-1]) != (chain.nq, chain.nv):
+    def _check_fits(self, chain: Chain) -> None:
+        if (self.q.shape[-1], self.v.shape[-1]) != (chain.nq, chain.nv):
             raise ParameterError(
                 f"chain {chain.name!r} (nq={chain.nq}, nv={chain.nv}) does not fit the "
                 f"trajectory (q {self.q.shape}, v {self.v.shape})"
             )
+
+    def _file_arrays(self, chain: Chain | None) -> dict[str, Any]:
+        if chain is not None:
+            self._check_fits(chain)
         arrays = {n: getattr(self, n) for n in _ARRAYS if getattr(self, n) is not None}
         head = trajectory_file.header(self.joint_names, self.paper_names, self.meta, chain)
         arrays["header"] = np.array(to_json(head))
@@ -204,11 +208,13 @@ class Trajectory:
             name: The file's first line (default: the chain's name).
 
         Raises:
-            ParameterError: A batch, another suffix, a bad ``coords``.
+            ParameterError: A batch, a chain that does not fit, another suffix, a bad
+                ``coords``.
             OutputError: ``path`` cannot be written.
         """
         if self.batch_size is not None:
             raise ParameterError("to_sto writes a single run; index the batch first: traj[i]")
+        self._check_fits(chain)
         text = motion_file.file_text(
             path, chain, self.t, self.q, self.q_paper, coords=coords, name=name
         )

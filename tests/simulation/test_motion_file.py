@@ -84,6 +84,8 @@ def test_bad_requests_are_refused(run: tuple, tmp_path: Path) -> None:
     batch = simulate_batch(chain, np.zeros((2, 3)), np.zeros((2, 3)), t_end=0.01, dt=1e-3)
     with pytest.raises(ParameterError, match="index the batch first"):
         batch.to_sto(tmp_path / "walk.sto", chain=chain)
+    with pytest.raises(ParameterError, match=r"chain 'model2' \(nq=5, nv=5\) does not fit"):
+        traj.to_sto(tmp_path / "walk.sto", chain=load_model("model2"))
     assert not list(tmp_path.iterdir())
     with pytest.raises(ParameterError, match="format 'trc'"):
         motion_text("x", np.zeros(2), ["a"], np.zeros((2, 1)), form="trc")
