@@ -16,6 +16,15 @@ CASES = {
     "unknown model": Case([*RUN, "--model", "model9", "--out", "{out}"], "model9"),
     "unknown scenario": Case(["sweep", "fig99", "--x", "c_x=1,2", "--out", "{out}"], "fig99"),
     "unknown subcommand": Case(["fly"], "invalid choice: 'fly'"),
+    "export a non-npz": Case(
+        ["export", "{dir}/f.npz"], "not a readable .npz", files={"f.npz": "x"}
+    ),
+    "export format": Case(
+        ["export", "{dir}/f.npz", "--format", "trc"], "'trc'", files={"f.npz": "x"}
+    ),
+    "export out suffix": Case(
+        ["export", "{dir}/f.npz", "--out", "{dir}/f.txt"], "ending in .sto", files={"f.npz": "x"}
+    ),
     "unknown option": Case([*RUN, "--speed", "3", "--out", "{out}"], "--speed"),
     "out is a file": Case(
         [*RUN, "--out", "{dir}/file.txt"], "is a file; accepted: a folder", files={"file.txt": "x"}
