@@ -19,7 +19,7 @@ from exochain.errors import PlaybackError
 from exochain.forces import Relay, Spring, ViscousDamping
 from exochain.forces.relay import AT_REST
 from exochain.scenarios.reproduce import SUMMARY_KEYS
-from exochain.scenarios.scenario import load_scenario, scenario_dir
+from exochain.scenarios.scenario import available_scenarios, load_scenario, scenario_dir
 from exochain.scenarios.scenario_run import run_scenario
 from exochain.simulation.api import simulate
 from exochain.simulation.trajectory import Trajectory, read_trajectory
@@ -290,8 +290,9 @@ def test_the_whole_reproduction_agrees_and_writes_every_playback(tmp_path: Path)
     code, _, err = run_main(["reproduce", "--out", str(tmp_path), "--check"])
     assert code == 0, err
     rows = json.loads((tmp_path / "summary.json").read_text())
-    assert len(rows) == 9 and all(row["agrees"] for row in rows)
-    assert len(list(tmp_path.glob("*.html"))) == 9
+    n = len(available_scenarios())  # the paper's nine figures and fig10_joint
+    assert n == 10 and len(rows) == n and all(row["agrees"] for row in rows)
+    assert len(list(tmp_path.glob("*.html"))) == n
 
 
 def test_two_plays_of_a_run_are_the_same_page(
