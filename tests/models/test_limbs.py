@@ -125,7 +125,7 @@ def test_bad_input_is_a_one_line_error(
 def test_an_unknown_joint_lists_the_joints_there_are() -> None:
     with pytest.raises(ParameterError) as info:
         mount(HUMAN, ["left_hip_Z", "left_kneee_Z"])
-    listed = re.search(r"movable joints: (.*)$", str(info.value))
+    listed = re.search(r"movable joints: (.*); did you mean 'left_knee_Z'\?$", str(info.value))
     assert listed is not None
     assert listed.group(1).split(", ") == list(movable_joints(HUMAN.read_text(encoding="utf-8")))
 
