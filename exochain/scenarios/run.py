@@ -34,7 +34,7 @@ from exochain._io import json_bytes, make_folder, output_path, safe_name, write_
 from exochain.analysis.comfort import Comfort, comfort
 from exochain.analysis.sync import SyncResult, analyze
 from exochain.chain import Chain
-from exochain.errors import ExochainError, ParameterError
+from exochain.errors import ExochainError, ParameterError, did_you_mean
 from exochain.forces import Force
 from exochain.models.limbs import mount
 from exochain.output.figures import png_bytes
@@ -58,6 +58,8 @@ class RunResult:
         sync_error: Why ``sync`` is None, if it is.
         comfort: The comfort measures of a human-plus-exoskeleton chain, else None.
         files: Paths written, by kind (``json``, ``npz``, ``png``, ``html``).
+        command: The command line that ran it (``exochain run ...``), None from Python: with
+            the files, what redoes the run.
     """
 
     name: str
@@ -68,6 +70,7 @@ class RunResult:
     sync_error: str | None
     comfort: Comfort | None
     files: Mapping[str, Path]
+    command: tuple[str, ...] | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """Return the summary written to ``NAME.json``."""
@@ -83,7 +86,16 @@ class RunResult:
                 "total_mass_kg": total_mass(chain),
             },
             "run": {
-                k: traj.meta.get(k) for k in ("integrator", "dt", "t_end", "record_every", "forces")
+                k: traj.meta.get(k)
+                for k in (
+                    "integrator",
+                    "dt",
+                    "t_end",
+                    "record_every",
+                    "forces",
+                    "g",
+                    "relay_at_rest",
+                )
             }
             | {"q0": _list(_series(traj)[0][0]), "v0": _list(_series(traj)[1][0])},
             "sync": None
@@ -95,6 +107,7 @@ class RunResult:
             },
             "comfort": None if self.comfort is None else self.comfort.to_dict(),
             "files": {k: p.name for k, p in self.files.items()},
+            "command": None if self.command is None else list(self.command),
         }
 
 
@@ -148,8 +161,9 @@ def run(
     integrator: str = "semi-implicit",
     coords: str = "paper",
     pair: tuple[str, str] | None = None,
-    method: str = "state",
+    method: str = "fundamental",
     html: bool = False,
+    command: Sequence[str] | None = None,
 ) -> RunResult:
     """Simulate ``chain``, analyse the run and write its files into ``out``.
 
@@ -169,6 +183,7 @@ def run(
         pair: Two coordinates whose synchronization is measured (default: `default_pair`).
         method: The phase method of `exochain.analysis.sync.analyze`.
         html: Also write ``NAME.html``, the playback with the figure as overlay.
+        command: The command line that asked for the run, recorded in ``NAME.json``.
 
     Returns:
         The `RunResult`.
@@ -208,7 +223,8 @@ def run(
     data = {"npz": traj.npz_bytes(chain=chain), "png": _figure(traj, names, pair, title=stem)}
     if html:
         data["html"] = page(chain, traj, overlay=data["png"]).encode("utf-8")
-    result = RunResult(stem, chain, traj, pair, sync_result, sync_error, exo, paths)
+    recorded = None if command is None else tuple(command)
+    result = RunResult(stem, chain, traj, pair, sync_result, sync_error, exo, paths, recorded)
     data["json"] = json_bytes(result.to_dict())
     write_files(folder, {paths[kind].name: data[kind] for kind in kinds})
     return result
@@ -254,7 +270,7 @@ def _pair(chain: Chain, pair: tuple[str, str] | None, coords: str) -> tuple[str,
         if label not in names:
             raise ParameterError(
                 f"pair names coordinate {label!r}, which {chain.name} does not have in "
-                f"{coords} coordinates; accepted: {', '.join(names)}"
+                f"{coords} coordinates; accepted: {', '.join(names)}" + did_you_mean(label, names)
             )
     return pair
 
@@ -301,6 +317,7 @@ def _state(
             if key not in names:
                 raise ParameterError(
                     f"{label} names coordinate {key!r}; accepted: {', '.join(names)}"
+                    + did_you_mean(key, names)
                 )
             state[list(names).index(key)] = float(number)
         return state

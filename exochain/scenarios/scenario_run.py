@@ -73,7 +73,7 @@ def load_chain(scenario: Scenario) -> Chain:
 def paper_forces(scenario: Scenario) -> list[Force]:
     """Return the scenario's paper-coordinate relays, dampers and springs."""
     return [
-        Relay(list(scenario.relay), coords="paper"),
+        Relay(list(scenario.relay), coords=scenario.relay_coords),
         ViscousDamping(list(scenario.damping), coords="paper"),
         Spring(list(scenario.stiffness), coords="paper"),
     ]

@@ -25,9 +25,9 @@ from exochain.analysis.floquet import Floquet, floquet
 from exochain.analysis.flow import Flow
 from exochain.analysis.modes import normal_modes
 from exochain.analysis.orbits import PeriodicOrbit, find_orbit, guess_state, relay_amplitude
-from exochain.errors import OrbitError, ScenarioError
+from exochain.errors import OrbitError, ScenarioError, did_you_mean
 from exochain.limits import check_memory
-from exochain.scenarios.scenario import Scenario
+from exochain.scenarios.scenario import FORCE_KINDS, SYMBOLS, Scenario
 from exochain.scenarios.scenario_run import load_chain, paper_forces, simulate_scenario
 from exochain.scenarios.sweep import resolve
 
@@ -60,11 +60,16 @@ def with_parameters(scenario: Scenario, params: Mapping[str, float]) -> Scenario
                     f"{part}: unknown for {scenario.name}; accepted: a model parameter "
                     f"({', '.join(sorted(model))}), a force symbol (c_x, k1, ...), a "
                     "coordinate's initial value (phi1, v0.phi1) or KIND.COORD; join with '+'"
+                    + did_you_mean(part, [*model, *scenario.coords, *_symbols(scenario)])
                 ) from None
             for kind, index in targets:
                 vectors[kind][index] = float(value)
     changes: dict[str, Any] = {kind: tuple(values) for kind, values in vectors.items()}
     return dataclasses.replace(scenario, params=model, **changes)
+
+
+def _symbols(scenario: Scenario) -> list[str]:
+    return [s for kind in FORCE_KINDS for s in SYMBOLS[scenario.model][kind] if s]
 
 
 def scenario_flow(scenario: Scenario) -> Flow:

@@ -29,6 +29,10 @@ DESCRIPTION: str | None = (
     "circle. Writes stability.json and stability.png (the multipliers, or the bifurcation "
     "diagram)."
 )
+EXAMPLES: tuple[str, ...] = (
+    "exochain stability fig3 --orbit in-phase --out stability-fig3",
+    "exochain stability fig3 --orbit both --continue k0=0.3:300:50:log --out k0-branch",
+)
 _CHOICES = (*ORBITS, "both")
 
 
