@@ -32,7 +32,7 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-VERSION = "2"  # of the generated code's conventions: a change makes new keys
+VERSION = "3"  # of the generated code's conventions: a change makes new keys
 FLAGS = ("-O2", "-fPIC", "-shared", "-ffp-contract=off", "-fno-math-errno")
 OPENMP = "-fopenmp"
 _DOUBLE_P = ctypes.c_void_p

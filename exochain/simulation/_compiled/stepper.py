@@ -30,7 +30,6 @@ from exochain.simulation.system import ParallelAba, SingleAba, System
 
 _KEY_LINE = '#define KEY "{key}"'
 _ABA: weakref.WeakKeyDictionary[Chain, tuple[Graph, list]] = weakref.WeakKeyDictionary()
-_ABA_LINES: weakref.WeakKeyDictionary[Chain, list[str]] = weakref.WeakKeyDictionary()
 # Per chain: force signature -> (trace, source, function); a repeated run only builds its table.
 _RUNS: weakref.WeakKeyDictionary[Chain, dict[tuple, tuple]] = weakref.WeakKeyDictionary()
 _AXES: weakref.WeakKeyDictionary[Chain, bool] = weakref.WeakKeyDictionary()
@@ -62,16 +61,6 @@ def traced_aba(chain: Chain) -> tuple[Graph, list]:
         q, v, tau = ([g.input(f"{name}[{k}]") for k in range(n)] for name in ("q", "v", "tau"))
         found = (g, trace_aba(chain.model, q, v, tau, g))
         _ABA[chain] = found
-    return found
-
-
-def aba_lines(chain: Chain) -> list[str]:
-    """Return the C lines of the chain's traced ABA (cached: the per-run cost stays small)."""
-    found = _ABA_LINES.get(chain)
-    if found is None:
-        g, a = traced_aba(chain)
-        found = codegen.straight_line(g, a, [f"a[{k}]" for k in range(chain.nv)])
-        _ABA_LINES[chain] = found
     return found
 
 
@@ -172,8 +161,9 @@ def compiled_stepper(system: System) -> CompiledStepper | None:
 def _body(chain: Chain, forces: ForceTrace) -> str:
     return codegen.run_source(
         n=chain.nv,
+        parameters=len(forces.sources),
         forces=(forces.graph, forces.tau),
-        aba=aba_lines(chain),
+        aba=traced_aba(chain),
         rates=(forces.rates, [slot.rate for slot in forces.slots]),
         gains=[slot.gain for slot in forces.slots],
         paper=paper_matrix(chain),
