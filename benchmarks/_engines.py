@@ -78,6 +78,42 @@ def exo_batch_general(case, q0s, v0s, steps: int, threads: int):
     return exo_batch(case, q0s, v0s, steps, threads, integrator=SemiImplicitEuler(fused=False))
 
 
+def compiled_kernel(case: _models.Case, q0s: np.ndarray, v0s: np.ndarray, steps: int, threads: int):
+    """The compiled run's C call alone, into records allocated (and faulted in) once.
+
+    The floor of `exo_batch`: what is left without exochain's packaging (options, `System`,
+    fresh records, the `Trajectory`).
+    """
+    from exochain.simulation._compiled import stepper
+    from exochain.simulation.guard import Guard
+    from exochain.simulation.system import System, parallel_aba
+
+    batch, n = q0s.shape
+    system = System(
+        case.chain, case.forces, batch=batch, aba=parallel_aba(case.chain, batch, threads)
+    )
+    run = stepper.compiled_stepper(system)
+    if run is None:
+        raise SystemExit("the compiled kernel needs a C compiler ($CC or cc)")
+    guard = Guard(case.chain, _models.DT, "raise")
+    out = tuple(np.zeros((batch, steps + 1, n)) for _ in range(3))
+    paper = (np.zeros((batch, steps + 1, n)), np.zeros((batch, steps + 1, n)))
+
+    def call() -> None:
+        run.run(
+            q0s,
+            v0s,
+            dt=_models.DT,
+            steps=steps,
+            record_every=1,
+            guard=guard,
+            out=out,
+            paper=paper if run.writes_paper else None,
+        )
+
+    return call
+
+
 def mj_loop(model, data, q0: np.ndarray, v0: np.ndarray, steps: int):
     """``mj_step`` in a Python loop, recording qpos and qvel after every step."""
     import mujoco
@@ -222,8 +258,10 @@ def batch(name: str, *, members: int, steps: int, threads: int, repeats: int) ->
         for _ in range(steps):
             pin.abaInParallel(threads, pool, qT, vT, tauT, out)
 
+    kernel = compiled_kernel(case, q0s, v0s, steps, threads)
     methods = {
         "exochain simulate_batch": lambda: exo_batch(case, q0s, v0s, steps, threads),
+        "exochain compiled kernel alone (arrays reused)": kernel,
         "exochain fused path (compiled off)": lambda: exo_batch(
             case, q0s, v0s, steps, threads, integrator=FUSED
         ),

@@ -100,6 +100,14 @@ def markdown(report: dict) -> str:
             for what, value in entry["agreement"].items():
                 shown = f"{value:.2e}" if isinstance(value, float) else str(value)
                 lines.append(f"| {kind}: {what} | {entry['model']} | {shown} |")
+    lines += ["", "| compiled kernel alone / simulate_batch (share of the floor) | model | value |"]
+    lines.append("|---|---|---|")
+    for entry in report["results"]["batch"]:
+        rows = entry["rows"]
+        kernel = rows.get("exochain compiled kernel alone (arrays reused)")
+        if kernel is not None:
+            share = kernel["median"] / rows["exochain simulate_batch"]["median"]
+            lines.append(f"| batch | {entry['model']} | {share:.2f} |")
     lines += ["", "| compiled path: first call (s) | model | value |", "|---|---|---|"]
     for entry in report["results"]["single"]:
         for what, value in entry.get("compile", {}).items():

@@ -27,7 +27,7 @@ from exochain import (
 from exochain.simulation._compiled import build
 from exochain.simulation.integrators import SemiImplicitEuler
 from tests.conftest import DISTRIBUTED
-from tests.simulation.test_fast_path import CASES
+from tests.simulation.test_fast_path import CASES, THREE_LINK_URDF
 from tests.simulation.test_tracer import human_legs
 
 pytestmark = pytest.mark.skipif(build.compiler() is None, reason="no C compiler")
@@ -77,7 +77,7 @@ def test_single_run_is_the_general_run(case: str, record_every: int) -> None:
 def test_batch_is_the_general_batch(case: str, record_every: int, rng: np.random.Generator) -> None:
     make, forces, q0 = CASES[case]
     chain = make()
-    B, n = 6, len(q0)
+    B, n = 11, len(q0)  # a group of 8 lanes and a partial one (5 and fewer: one lane each)
     q0s = np.asarray(q0) + rng.uniform(-0.2, 0.2, (B, n)) * (np.arange(n) > 0)
     v0s = rng.uniform(-1.0, 1.0, (B, n))
     v0s[::2] = 0.0  # half the members start at rest: hard relays resolve their signs
@@ -99,7 +99,7 @@ def test_batch_is_the_general_batch(case: str, record_every: int, rng: np.random
 
 def test_per_member_parameters(rng: np.random.Generator) -> None:
     chain = load_model("model1", c_x=800.0, k0=20.0, k1=0.4, k2=0.4)
-    members = 7
+    members = 13
     q0s = np.column_stack([np.zeros(members), rng.uniform(-0.5, 0.5, (members, 2))])
     gains = np.column_stack([np.zeros(members), rng.uniform(0.5, 2.0, (members, 2))])
     forces = [
@@ -133,8 +133,8 @@ def test_reduced_human_legs(rng: np.random.Generator) -> None:
     chain = human_legs()
     n = chain.nv
     forces = [ViscousDamping(0.5, coords="joint"), Relay(rng.uniform(0.0, 3.0, n), coords="joint")]
-    q0s = rng.uniform(-0.3, 0.3, (4, n)) * (np.arange(n) > 0)
-    v0s = rng.uniform(-0.5, 0.5, (4, n))
+    q0s = rng.uniform(-0.3, 0.3, (10, n)) * (np.arange(n) > 0)
+    v0s = rng.uniform(-0.5, 0.5, (10, n))
     v0s[:2] = 0.0
     general, compiled = _both(
         lambda **kw: simulate_batch(chain, q0s, v0s, forces=forces, t_end=0.5, dt=1e-3, **kw)
@@ -164,10 +164,11 @@ def test_divergence_is_reported_at_the_same_step(
 @pytest.mark.parametrize("name", ["model1", "model2"])  # T = I; T with knees on thighs
 def test_diverged_members_are_marked_the_same(name: str) -> None:
     chain = load_model(name)
-    q0s = np.zeros((4, chain.nv))
-    v0s = np.zeros((4, chain.nv))
+    q0s = np.zeros((12, chain.nv))  # lanes of one group diverge at different steps
+    v0s = np.zeros((12, chain.nv))
     hips = [chain.joint_names.index(j) for j in ("hip_a", "hip_b")]
-    v0s[:, hips] = [[0.5, 0], [30.0, 0], [0, 0], [0, -25.0]]
+    v0s[:, hips] = np.tile([[0.5, 0], [30.0, 0], [0, 0], [0, -25.0]], (3, 1))
+    v0s[:, hips] *= np.linspace(1.0, 1.1, 12)[:, None]
     gains = {"hip_a": 0.5, "hip_b": 0.5}
     for relay in (
         Relay(gains, coords="joint"),
@@ -187,7 +188,7 @@ def test_diverged_members_are_marked_the_same(name: str) -> None:
             )
         )
         _assert_close(general, compiled)
-        assert compiled.meta["diverged"] == [False, True, False, True]
+        assert compiled.meta["diverged"] == [False, True, False, True] * 3
 
 
 def test_matches_mujoco_step_for_step() -> None:
@@ -270,3 +271,62 @@ def test_without_a_compiler_the_fused_path_runs(tmp_path: Path) -> None:
     path, q = _process(tmp_path / "cache", CC=str(tmp_path / "no-such-compiler"))
     assert path == "fused" and q
     assert not (tmp_path / "cache").exists()
+
+
+def test_angles_of_every_quadrant_and_past_the_reduction_limit(rng: np.random.Generator) -> None:
+    """The vectorised sine and cosine (and libm's past 1e6 rad) give the general loop's run."""
+    wide = 'lower="-1e9" upper="1e9"'
+    chain = load_model(THREE_LINK_URDF.replace('lower="-6.3" upper="6.3"', wide))
+    q0s = np.zeros((11, 4))
+    q0s[:, 1] = [-700.3, -3.9, -2.2, -0.7, 0.0, 0.4, 1.9, 3.3, 41.0, 1e6 + 0.3, -3e7 - 0.2]
+    q0s[:, 2:] = rng.uniform(-3.0, 3.0, (11, 2))
+    v0s = rng.uniform(-2.0, 2.0, (11, 4))
+    general, compiled = _both(
+        lambda **kw: simulate_batch(
+            chain, q0s, v0s, coords="joint", t_end=0.5, dt=1e-3, threads=2, **kw
+        )
+    )
+    _assert_close(general, compiled)
+
+
+def test_the_baseline_and_the_avx2_objects_agree_bit_for_bit(tmp_path: Path) -> None:
+    """The object's clones (SSE2 baseline, AVX2) run the same IEEE operations per lane."""
+    import ctypes
+
+    from exochain.simulation._compiled import stepper
+    from exochain.simulation.guard import Guard
+    from exochain.simulation.system import System, parallel_aba
+
+    chain = load_model("model2", k1=0.3)
+    B, n, steps = 19, chain.nv, 300
+    system = System(chain, [Relay([0, 1, 0, 1, 0])], batch=B, aba=parallel_aba(chain, B, 2))
+    run = stepper.compiled_stepper(system)
+    assert run is not None
+    source = run.source.replace('#define KEY "{key}"', '#define KEY "test"')
+    (tmp_path / "run.c").write_text(source)
+    cc = build.compiler()
+    assert cc is not None
+    rng = np.random.default_rng(3)
+    q0 = rng.uniform(-0.5, 0.5, (B, n)) * (np.arange(n) > 0)
+    v0 = rng.uniform(-1.0, 1.0, (B, n))
+    guard = Guard(chain, 1e-3, "nan")
+    results = []
+    for name, extra in (("baseline", ["-DEXOCHAIN_NO_CLONES"]), ("clones", [])):
+        target = tmp_path / f"{name}.so"
+        subprocess.run(
+            [cc.path, *build.FLAGS, *extra, "-o", str(target), str(tmp_path / "run.c"), "-lm"],
+            check=True,
+        )
+        function = ctypes.CDLL(str(target)).exochain_run
+        function.argtypes, function.restype = build._ARGTYPES, None
+        arrays = [np.empty((B, steps + 1, n)) for _ in range(5)]
+        qf, vf, bad = np.empty((B, n)), np.empty((B, n)), np.empty(B, dtype=np.int_)
+        pointers = [
+            a.ctypes.data
+            for a in (q0, v0, run.table, guard.lower, guard.upper, *arrays[:3], qf, vf, bad)
+        ]
+        function(B, steps, 1, steps + 1, 1, 1e-3, *pointers[:3], run.table.shape[1],
+                 *pointers[3:], arrays[3].ctypes.data, arrays[4].ctypes.data)  # fmt: skip
+        results.append((*arrays, qf, vf))
+    for baseline, clones in zip(*results, strict=True):
+        np.testing.assert_array_equal(baseline, clones)
