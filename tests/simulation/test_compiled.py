@@ -25,7 +25,7 @@ from exochain import (
     simulate_batch,
 )
 from exochain.simulation._compiled import build
-from exochain.simulation.integrators import SemiImplicitEuler
+from exochain.simulation.integrators import ImplicitDampingEuler, SemiImplicitEuler
 from tests.conftest import DISTRIBUTED
 from tests.simulation.test_fast_path import CASES, THREE_LINK_URDF
 from tests.simulation.test_tracer import human_legs
@@ -330,3 +330,37 @@ def test_the_baseline_and_the_avx2_objects_agree_bit_for_bit(tmp_path: Path) -> 
         results.append((*arrays, qf, vf))
     for baseline, clones in zip(*results, strict=True):
         np.testing.assert_array_equal(baseline, clones)
+
+
+IMPLICIT = ImplicitDampingEuler(compiled=True)
+IMPLICIT_LOOP = ImplicitDampingEuler(compiled=False)
+
+
+@pytest.mark.parametrize("batch", [1, 11])
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_implicit_damping_is_its_general_loop(
+    case: str, batch: int, rng: np.random.Generator
+) -> None:
+    make, forces, q0 = CASES[case]
+    chain = make()
+    n = len(q0)
+    q0s = np.asarray(q0) + rng.uniform(-0.2, 0.2, (batch, n)) * (np.arange(n) > 0)
+    v0s = rng.uniform(-1.0, 1.0, (batch, n))
+    v0s[::2] = 0.0
+    extra = [ViscousDamping(rng.uniform(0.0, 2.0, (batch, n)), coords="joint")]
+    runs = [
+        simulate_batch(
+            chain,
+            q0s,
+            v0s,
+            forces=[*forces, *extra],
+            t_end=0.6,
+            dt=2e-3,
+            record_every=2,
+            threads=2,
+            integrator=integrator,
+        )
+        for integrator in (IMPLICIT_LOOP, IMPLICIT)
+    ]
+    assert [r.meta["path"] for r in runs] == ["general", "compiled"]
+    _assert_close(*runs)

@@ -3,5 +3,5 @@
 `tracer` records arithmetic on symbols (folded, shared), `aba` traces Featherstone's
 articulated-body algorithm on it with a model's numbers folded in, `laws` traces the forces,
 `codegen` writes the whole run as C, `build` compiles and caches it, `stepper` runs it.
-Imported by `exochain.simulation.integrators.semi_implicit` only.
+Imported by `exochain.simulation.integrators.compiled_path` only.
 """

@@ -218,3 +218,62 @@ def trace_aba(model: pin.Model, q: Vec, v: Vec, tau: Vec, g: Graph) -> Vec:
         out[k] = (u[i] - _dot(U[i], a_i, g)) * Dinv[i]
         acc[i] = [x + s * out[k] for x, s in zip(a_i, S[i], strict=True)]
     return out
+
+
+def trace_crba(model: pin.Model, q: Vec, g: Graph) -> Mat:
+    """Return the joint-space inertia of ``pin.crba(model, data, q)`` as symbols (full, n x n).
+
+    The composite-rigid-body algorithm in the local convention: the composite inertia of each
+    subtree carried to its parent (``X^T Ic X``), a joint's column from its subtree's force
+    ``Ic S`` carried up through its ancestors; the armature on the diagonal.
+    """
+    axes = joint_axes(model)
+    assert axes is not None, "the model has a joint the tracer does not support"
+    n = model.njoints
+    X: list[_Placement] = [None] * n  # type: ignore[list-item]
+    S: list[Vec] = [[]] * n
+    Ic: list[Mat] = [[]] * n
+    for i in range(1, n):
+        revolute, axis = axes[i - 1]
+        X[i] = _joint_placement(model, i, revolute, axis, q[model.idx_vs[i]], g)
+        unit, zero = [g.const(x) for x in axis], [g.const(0.0)] * 3
+        S[i] = zero + unit if revolute else unit + zero
+        Ic[i] = _const_matrix(model.inertias[i].matrix(), g)
+    M: Mat = [[g.const(0.0)] * model.nv for _ in range(model.nv)]
+    armature = np.asarray(model.armature, dtype=float)
+    for i in range(n - 1, 0, -1):
+        k = model.idx_vs[i]
+        F = _matvec(Ic[i], S[i], g)
+        M[k][k] = _dot(S[i], F, g) + float(armature[k])
+        j = i
+        while model.parents[j] > 0:
+            F = X[j].act_force(F)
+            j = model.parents[j]
+            M[k][model.idx_vs[j]] = M[model.idx_vs[j]][k] = _dot(S[j], F, g)
+        parent = model.parents[i]
+        if parent > 0:
+            carried = X[i].act_inertia(Ic[i])
+            Ic[parent] = [
+                [a + b for a, b in zip(ra, rb, strict=True)]
+                for ra, rb in zip(Ic[parent], carried, strict=True)
+            ]
+    return M
+
+
+def solve_spd(A: Mat, b: Vec, g: Graph) -> Vec:
+    """Return ``A^-1 b`` for a symmetric positive definite ``A``: elimination, no pivoting."""
+    n = len(b)
+    A = [list(row) for row in A]
+    b = list(b)
+    for k in range(n):
+        for i in range(k + 1, n):
+            if A[i][k].is_zero():
+                continue
+            f = A[i][k] / A[k][k]
+            for j in range(k + 1, n):
+                A[i][j] = A[i][j] - f * A[k][j]
+            b[i] = b[i] - f * b[k]
+    x: Vec = [g.const(0.0)] * n
+    for i in range(n - 1, -1, -1):
+        x[i] = (b[i] - total((A[i][j] * x[j] for j in range(i + 1, n)), g)) / A[i][i]
+    return x

@@ -107,11 +107,12 @@ static GROUP_@W void group_@W(
     double *Q, double *V, double *TAU, double *qf, double *vf, long *bad, double *PQ, double *PV)
 {
     double q[N][@W], v[N][@W], tau[N][@W], a[N][@W], p[NP1][@W], SN[NT1][@W], CS[NT1][@W];
+    double vi[N][@W], ti[N][@W]; /* implicit damping: the new velocity, the recorded force */
     double s[NS1][@W], r[NS1][@W], ra[NS1][@W];
     double bq[STAGE_@W][N][@W], bv[STAGE_@W][N][@W], bt[STAGE_@W][N][@W];
     long flag[@W], dead[@W], next = 0, rec = 0, used = 0, i, m;
     int k, l, j;
-    (void)s; (void)r; (void)ra;
+    (void)s; (void)r; (void)ra; (void)vi; (void)ti;
     for (l = 0; l < @W; l++) {
         m = l < L ? l : 0;
         for (k = 0; k < N; k++) { q[k][l] = q0[m * N + k]; v[k][l] = v0[m * N + k]; }
@@ -151,12 +152,15 @@ static GROUP_@W void group_@W(
             aba_@W(q, v, tau, SN, CS, a);
         }
 #endif
+#if IMPLICIT
+        implicit_@W(q, v, tau, a, p, SN, CS, vi, ti, dt);
+#endif
         if (i == next) { /* staged, written out a block of records at a time */
             for (k = 0; k < N; k++)
                 for (l = 0; l < @W; l++) {
                     bq[used][k][l] = q[k][l];
                     bv[used][k][l] = v[k][l];
-                    bt[used][k][l] = tau[k][l];
+                    bt[used][k][l] = IMPLICIT ? ti[k][l] : tau[k][l];
                 }
             if (++used == STAGE_@W) {
                 flush_@W(L, used, rec, records, bq, bv, bt, Q, V, TAU, PQ, PV);
@@ -170,7 +174,7 @@ static GROUP_@W void group_@W(
         for (l = 0; l < @W; l++) flag[l] = 0;
         for (k = 0; k < N; k++)
             for (l = 0; l < @W; l++) {
-                double vn = v[k][l] + dt * a[k][l];
+                double vn = IMPLICIT ? vi[k][l] : v[k][l] + dt * a[k][l];
                 double qn = q[k][l] + dt * vn;
                 v[k][l] = vn;
                 q[k][l] = qn;
@@ -245,6 +249,7 @@ HEADER = r"""/* exochain compiled run (generated; see exochain/simulation/_compi
 #define NT1 {nt1}
 #define LANES {lanes}
 #define KEY "{key}"
+#define IMPLICIT {implicit}
 #define STAGE_1 {stage1}
 #define STAGE_{lanes} {stage}
 #define INLINE inline __attribute__((always_inline))

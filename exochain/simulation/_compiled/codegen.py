@@ -52,7 +52,8 @@ def straight_line(
 ) -> list[str]:
     """Return C lines computing ``outputs`` of ``graph`` into the lvalues ``targets``.
 
-    Inputs are read as ``<name>[l]`` (lane ``l``; ``q[k]`` is ``q[k][l]``). With ``trig``
+    Indexed inputs are read as ``<name>[l]`` (lane ``l``: ``q[k]`` is ``q[k][l]``; ``dt`` is
+    ``dt``). With ``trig``
     (input name -> row), ``sin`` and ``cos`` of those inputs read the rows ``SN[row][l]``,
     ``CS[row][l]`` that the ``trig`` stage computed.
     """
@@ -63,7 +64,7 @@ def straight_line(
         if op == "const":
             names[node] = _literal(args[0])
         elif op == "input":
-            names[node] = f"{args[0]}[l]"
+            names[node] = f"{args[0]}[l]" if args[0].endswith("]") else args[0]
         elif trig is not None and op in _TRIG and graph.ops[args[0]] == "input":
             names[node] = f"{_TRIG[op]}[{trig[graph.args[args[0]][0]]}][l]"
         else:
@@ -136,6 +137,19 @@ def _stages(width: int, parts: dict[str, list[str]]) -> str:
                 W,
             ),
             _lanes(
+                "implicit_{W}(double q[restrict N][{W}], double v[restrict N][{W}], "
+                "double tau[restrict N][{W}], double a[restrict N][{W}], "
+                "double P[restrict NP1][{W}], double SN[restrict NT1][{W}], "
+                "double CS[restrict NT1][{W}], double vi[restrict N][{W}], "
+                "double ti[restrict N][{W}], double dt)",
+                [
+                    "(void)q; (void)v; (void)tau; (void)a; (void)P; (void)SN; (void)CS;",
+                    "(void)vi; (void)ti; (void)dt;",
+                    *parts["implicit"],
+                ],
+                W,
+            ),
+            _lanes(
                 "trig_{W}(double q[restrict N][{W}], double SN[restrict NT1][{W}], "
                 "double CS[restrict NT1][{W}])",
                 ["(void)q; (void)SN; (void)CS;", *parts["trig"]],
@@ -161,6 +175,7 @@ def run_source(
     rates: tuple[Graph, Sequence[Sym]],
     gains: Sequence[int],
     paper: np.ndarray | None = None,
+    implicit: tuple[Graph, Sequence[Sym], Sequence[Sym]] | None = None,
 ) -> str:
     """Return the C source of a run, its key line ``#define KEY "{key}"`` left to fill.
 
@@ -174,8 +189,14 @@ def run_source(
         gains: The parameter index of each hard relay slot's gain.
         paper: The chain's ``T`` if the records ``PQ``, ``PV`` take its paper coordinates
             (``p = T x``, its nonzero terms in column order), else None (``paper`` unused).
+        implicit: For implicit damping: the graph (inputs ``q[k]``, ``v[k]``, ``tau[k]``,
+            ``a[k]``, ``P[m]``, ``dt``) of the new velocity and of the recorded force, and
+            them; None for semi-implicit Euler (``v += dt a``).
     """
     angles = trig_inputs(*aba)
+    if implicit is not None:
+        extra = trig_inputs(implicit[0], [*implicit[1], *implicit[2]])
+        angles += [name for name in extra if name not in angles]
     assert all(name.startswith("q[") for name in angles), "trigonometry of a joint angle only"
     rows = {name: row for row, name in enumerate(angles)}
     trig = [f"sc({name}[l], &SN[{row}][l], &CS[{row}][l]);" for name, row in rows.items()]
@@ -184,7 +205,12 @@ def run_source(
         "aba": straight_line(*aba, [f"a[{k}]" for k in range(n)], trig=rows),
         "rates": straight_line(*rates, [f"r[{j}]" for j in range(len(rates[1]))]),
         "trig": trig,
+        "implicit": [],
     }
+    if implicit is not None:
+        graph, velocity, recorded = implicit
+        targets = [f"vi[{k}]" for k in range(n)] + [f"ti[{k}]" for k in range(n)]
+        parts["implicit"] = straight_line(graph, [*velocity, *recorded], targets, trig=rows)
     ns, nt = len(gains), len(angles)
     header = HEADER.format(
         n=n,
@@ -195,6 +221,7 @@ def run_source(
         nt=nt,
         nt1=max(nt, 1),
         lanes=LANES,
+        implicit=int(implicit is not None),
         stage1=_stage(n, 1),
         stage=_stage(n, LANES),
         key="{key}",

@@ -45,6 +45,8 @@ class ForceTrace:
         sources: Where each parameter ``P[m]`` comes from: (law index, attribute, column).
         slots: The hard relays' driven coordinates, in the order of ``s``.
         rates: The graph of the slots' rates (inputs ``x[k]``).
+        damping: With ``implicit``: the joint-space matrix ``D`` of the linear dampers (their
+            force ``-D v``, left out of ``tau``), else None.
     """
 
     graph: Graph
@@ -52,6 +54,7 @@ class ForceTrace:
     sources: list[tuple[int, str, int]]
     slots: list[RelaySlot]
     rates: Graph
+    damping: list[list[Sym]] | None = None
 
     def table(self, found: list[object], batch: int) -> np.ndarray:
         """Return the (B, P) parameters of the laws ``found`` (of a system of this structure)."""
@@ -164,13 +167,28 @@ class _Tracer:
         return gain * (tanh(ratio) if law.smoothing == "tanh" else saturate(ratio))
 
 
-def trace_forces(system: System, found: list[object]) -> ForceTrace:
-    """Return the system's generalized force traced, ``found`` its forces' laws (`laws`)."""
+def trace_forces(system: System, found: list[object], *, implicit: bool = False) -> ForceTrace:
+    """Return the system's generalized force traced, ``found`` its forces' laws (`laws`).
+
+    With ``implicit`` the linear dampers (`System.dampers`) are left out of ``tau`` and
+    traced as their matrix ``D`` (`ForceTrace.damping`), as ``System.damping_matrix`` sums it.
+    """
     tracer = _Tracer(system)
     g, n = tracer.g, tracer.n
     sums = {"joint": [g.const(0.0)] * n, "paper": [g.const(0.0)] * n}
+    zero = g.const(0.0)
+    D = [[zero] * n for _ in range(n)] if implicit else None
     for index, (force, law) in enumerate(zip(system.forces, found, strict=True)):
         tracer.law = index
+        if D is not None and index in system.dampers:
+            assert isinstance(law, LinearDamping)
+            c = [tracer.param(law, "coefficients", k) for k in range(n)]
+            own = tracer.T if force.coords == "paper" else np.eye(n)
+            for i in range(n):
+                for j in range(n):
+                    terms = (float(own[k, i] * own[k, j]) * c[k] for k in range(n))
+                    D[i][j] = D[i][j] + total(terms, g)
+            continue
         sums[force.coords] = [
             a + b for a, b in zip(sums[force.coords], tracer.term(law, force.coords), strict=True)
         ]
@@ -180,4 +198,4 @@ def trace_forces(system: System, found: list[object]) -> ForceTrace:
         a + total((float(T[i, j]) * paper[i] for i in range(n)), g)
         for j, a in enumerate(sums["joint"])
     ]
-    return ForceTrace(g, tau, tracer.sources, tracer.slots, tracer.rates)
+    return ForceTrace(g, tau, tracer.sources, tracer.slots, tracer.rates, D)

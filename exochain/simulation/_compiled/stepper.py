@@ -22,9 +22,9 @@ import numpy as np
 from exochain.chain import Chain
 from exochain.errors import SimulationDiverged
 from exochain.simulation._compiled import build, codegen
-from exochain.simulation._compiled.aba import joint_axes, trace_aba
+from exochain.simulation._compiled.aba import joint_axes, solve_spd, trace_aba, trace_crba
 from exochain.simulation._compiled.laws import ForceTrace, laws, signature, trace_forces
-from exochain.simulation._compiled.tracer import Graph
+from exochain.simulation._compiled.tracer import Graph, total
 from exochain.simulation.guard import Guard
 from exochain.simulation.system import ParallelAba, SingleAba, System
 
@@ -139,23 +139,47 @@ class CompiledStepper:
         return qf, vf, dead_from
 
 
-def compiled_stepper(system: System) -> CompiledStepper | None:
-    """Return the compiled run of ``system`` (`supports` holds), or None without a compiler."""
+def compiled_stepper(system: System, *, implicit: bool = False) -> CompiledStepper | None:
+    """Return the compiled run of ``system`` (`supports` holds), or None without a compiler.
+
+    ``implicit``: the steps of `ImplicitDampingEuler` (the linear dampers taken at the new
+    velocity), else those of `SemiImplicitEuler`.
+    """
     if build.compiler() is None:
         return None
     batch = system.aba.out.shape[1] if isinstance(system.aba, ParallelAba) else 1
     found = laws(system)
     assert found is not None
     runs = _RUNS.setdefault(system.chain, {})
-    key = signature(system, found)
+    key = (signature(system, found), implicit and tuple(sorted(system.dampers)))
     if key not in runs:
-        forces = trace_forces(system, found)
+        forces = trace_forces(system, found, implicit=implicit)
         body = _body(system.chain, forces)
         runs[key] = (forces, body, build.load(body, _KEY_LINE))
     forces, body, function = runs[key]
     if function is None:
         return None
     return CompiledStepper(system, function, body, forces.table(found, batch))
+
+
+def implicit_step(chain: Chain, forces: ForceTrace) -> tuple[Graph, list, list]:
+    """The implicit-damping velocity update and recorded force, traced in the force graph.
+
+    As `ImplicitDampingEuler.step`: ``(M + dt D) v_next = M (v + dt a0)`` with ``M`` the
+    joint-space inertia (traced CRBA) and ``a0`` the accelerations without the dampers
+    (inputs ``a[k]``); the recorded force is ``tau0 - D v`` (``tau0``: inputs ``tau[k]``).
+    """
+    g, D = forces.graph, forces.damping
+    assert D is not None
+    n = chain.nv
+    q, v, tau, a = ([g.input(f"{name}[{k}]") for k in range(n)] for name in ("q", "v", "tau", "a"))
+    dt = g.input("dt")
+    M = trace_crba(chain.model, q, g)
+    A = [[M[i][j] + dt * D[i][j] for j in range(n)] for i in range(n)]
+    moved = [v[k] + dt * a[k] for k in range(n)]
+    rhs = [total((M[i][j] * moved[j] for j in range(n)), g) for i in range(n)]
+    recorded = [tau[i] - total((D[i][j] * v[j] for j in range(n)), g) for i in range(n)]
+    return g, solve_spd(A, rhs, g), recorded
 
 
 def _body(chain: Chain, forces: ForceTrace) -> str:
@@ -167,6 +191,7 @@ def _body(chain: Chain, forces: ForceTrace) -> str:
         rates=(forces.rates, [slot.rate for slot in forces.slots]),
         gains=[slot.gain for slot in forces.slots],
         paper=paper_matrix(chain),
+        implicit=None if forces.damping is None else implicit_step(chain, forces),
     )
 
 

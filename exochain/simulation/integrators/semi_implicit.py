@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from exochain.errors import ParameterError
-from exochain.simulation._compiled import stepper as compiled
 from exochain.simulation._fast.stepper import FastStepper, supports
-from exochain.simulation.integrators.base import FixedStep, Run, integrate_positions
+from exochain.simulation.integrators.base import Run, integrate_positions
+from exochain.simulation.integrators.compiled_path import CompiledPath
 from exochain.simulation.system import System
 
 
-class SemiImplicitEuler(FixedStep):
+class SemiImplicitEuler(CompiledPath):
     """``v += dt aba(q, v, tau)``, then ``q = integrate(q, dt v)``: first order, symplectic.
 
     Args:
@@ -40,29 +39,6 @@ class SemiImplicitEuler(FixedStep):
         v_next = v + dt * a
         return integrate_positions(system, q, dt * v_next), v_next, tau
 
-    def run(self, run: Run, q: np.ndarray, v: np.ndarray) -> str:
-        """Run the compiled path where it can (it records the final state too), else `steps`."""
-        stepper = self._compiled(run.system)
-        if stepper is None:
-            return super().run(run, q, v)
-        options, records = run.options, run.records
-        paper = None
-        if stepper.writes_paper:
-            paper = (np.empty_like(records.v), np.empty_like(records.v))
-            records.q_paper, records.v_paper = paper
-        _, _, dead_from = stepper.run(
-            q,
-            v,
-            dt=options.dt,
-            steps=options.steps,
-            record_every=options.record_every,
-            guard=run.guard,
-            out=(records.q, records.v, records.tau),
-            paper=paper,
-        )
-        records.diverged_from[:] = dead_from
-        return "compiled"
-
     def steps(self, run: Run, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, str]:
         """Run the fused fast path where the system supports it, else the general loop."""
         records = run.records
@@ -79,18 +55,9 @@ class SemiImplicitEuler(FixedStep):
         records.diverged_from[:] = dead_from
         return q, v, "fused"
 
-    def _compiled(self, system: System) -> compiled.CompiledStepper | None:
-        """The compiled run of ``system`` if this integrator takes it, else None."""
-        if not self.fused or self.compiled is False:
-            return None
-        stepper = compiled.compiled_stepper(system) if compiled.supports(system) else None
-        if stepper is None and self.compiled:
-            raise ParameterError(
-                "SemiImplicitEuler(compiled=True): the compiled path cannot run this system "
-                "(it needs revolute and prismatic joints, forces with an elementwise or "
-                "pairwise law, and a C compiler: $CC or cc)"
-            )
-        return stepper
+    def may_compile(self) -> bool:
+        """The compiled path is a fast path: ``fused=False`` runs the general loop."""
+        return self.fused
 
     def __repr__(self) -> str:
         return f"SemiImplicitEuler(fused={self.fused}, compiled={self.compiled})"
