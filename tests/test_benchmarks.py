@@ -26,6 +26,8 @@ def test_quick_benchmark_run_writes_its_report(tmp_path: Path, capsys) -> None:
             for what, value in agreement.items():
                 if "diff" in what:
                     assert value < 1e-10, what
+    for entry in report["results"]["batch"]:  # the floor of the batch rows
+        assert entry["rows"]["exochain compiled kernel alone (arrays reused)"]["median"] > 0
     for entry in report["results"]["paper"]:
         assert entry["sympy + scipy DOP853 at rtol 1e-9, max error vs reference"] < 1e-7
     rows = sorted((row["target"].split()[1], row["model"]) for row in report["targets"])

@@ -33,6 +33,7 @@ _ABA: weakref.WeakKeyDictionary[Chain, tuple[Graph, list]] = weakref.WeakKeyDict
 # Per chain: force signature -> (trace, source, function); a repeated run only builds its table.
 _RUNS: weakref.WeakKeyDictionary[Chain, dict[tuple, tuple]] = weakref.WeakKeyDictionary()
 _AXES: weakref.WeakKeyDictionary[Chain, bool] = weakref.WeakKeyDictionary()
+_PAPER: weakref.WeakKeyDictionary[Chain, tuple[np.ndarray | None]] = weakref.WeakKeyDictionary()
 
 
 def supports(system: System) -> bool:
@@ -199,7 +200,9 @@ def paper_matrix(chain: Chain) -> np.ndarray | None:
     """The chain's ``T`` if the compiled run records paper coordinates, else None.
 
     None for a non-planar chain and for ``T = I`` (the paper records are the joint ones).
+    Asked once per chain (``chain.paper`` is not free).
     """
-    if not chain.is_planar or np.array_equal(chain.paper.T, np.eye(chain.nv)):
-        return None
-    return chain.paper.T
+    if chain not in _PAPER:
+        planar = chain.is_planar and not np.array_equal(chain.paper.T, np.eye(chain.nv))
+        _PAPER[chain] = (chain.paper.T if planar else None,)
+    return _PAPER[chain][0]
