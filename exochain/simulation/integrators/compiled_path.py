@@ -12,7 +12,7 @@ from typing import ClassVar
 import numpy as np
 
 from exochain.errors import ParameterError
-from exochain.simulation._compiled import stepper as compiled
+from exochain.simulation._compiled import stepper as compiled_run
 from exochain.simulation.integrators.base import FixedStep, Run
 from exochain.simulation.system import System
 
@@ -56,13 +56,13 @@ class CompiledPath(FixedStep):
         records.diverged_from[:] = dead_from
         return "compiled"
 
-    def _compiled(self, system: System) -> compiled.CompiledStepper | None:
+    def _compiled(self, system: System) -> compiled_run.CompiledStepper | None:
         """The compiled run of ``system`` if this integrator takes it, else None."""
         if not self.may_compile() or self.compiled is False:
             return None
         stepper = None
-        if compiled.supports(system):
-            stepper = compiled.compiled_stepper(system, implicit=self.implicit)
+        if compiled_run.supports(system):
+            stepper = compiled_run.compiled_stepper(system, implicit=self.implicit)
         if stepper is None and self.compiled:
             raise ParameterError(
                 f"{type(self).__name__}(compiled=True): the compiled path cannot run this "
