@@ -22,18 +22,18 @@ import numpy as np
 from exochain.chain import Chain
 from exochain.errors import SimulationDiverged
 from exochain.simulation._compiled import build, codegen
-from exochain.simulation._compiled.aba import joint_axes, trace_aba
+from exochain.simulation._compiled.aba import joint_axes, solve_spd, trace_aba, trace_crba
 from exochain.simulation._compiled.laws import ForceTrace, laws, signature, trace_forces
-from exochain.simulation._compiled.tracer import Graph
+from exochain.simulation._compiled.tracer import Graph, total
 from exochain.simulation.guard import Guard
 from exochain.simulation.system import ParallelAba, SingleAba, System
 
 _KEY_LINE = '#define KEY "{key}"'
 _ABA: weakref.WeakKeyDictionary[Chain, tuple[Graph, list]] = weakref.WeakKeyDictionary()
-_ABA_LINES: weakref.WeakKeyDictionary[Chain, list[str]] = weakref.WeakKeyDictionary()
 # Per chain: force signature -> (trace, source, function); a repeated run only builds its table.
 _RUNS: weakref.WeakKeyDictionary[Chain, dict[tuple, tuple]] = weakref.WeakKeyDictionary()
 _AXES: weakref.WeakKeyDictionary[Chain, bool] = weakref.WeakKeyDictionary()
+_PAPER: weakref.WeakKeyDictionary[Chain, tuple[np.ndarray | None]] = weakref.WeakKeyDictionary()
 
 
 def supports(system: System) -> bool:
@@ -62,16 +62,6 @@ def traced_aba(chain: Chain) -> tuple[Graph, list]:
         q, v, tau = ([g.input(f"{name}[{k}]") for k in range(n)] for name in ("q", "v", "tau"))
         found = (g, trace_aba(chain.model, q, v, tau, g))
         _ABA[chain] = found
-    return found
-
-
-def aba_lines(chain: Chain) -> list[str]:
-    """Return the C lines of the chain's traced ABA (cached: the per-run cost stays small)."""
-    found = _ABA_LINES.get(chain)
-    if found is None:
-        g, a = traced_aba(chain)
-        found = codegen.straight_line(g, a, [f"a[{k}]" for k in range(chain.nv)])
-        _ABA_LINES[chain] = found
     return found
 
 
@@ -150,17 +140,21 @@ class CompiledStepper:
         return qf, vf, dead_from
 
 
-def compiled_stepper(system: System) -> CompiledStepper | None:
-    """Return the compiled run of ``system`` (`supports` holds), or None without a compiler."""
+def compiled_stepper(system: System, *, implicit: bool = False) -> CompiledStepper | None:
+    """Return the compiled run of ``system`` (`supports` holds), or None without a compiler.
+
+    ``implicit``: the steps of `ImplicitDampingEuler` (the linear dampers taken at the new
+    velocity), else those of `SemiImplicitEuler`.
+    """
     if build.compiler() is None:
         return None
     batch = system.aba.out.shape[1] if isinstance(system.aba, ParallelAba) else 1
     found = laws(system)
     assert found is not None
     runs = _RUNS.setdefault(system.chain, {})
-    key = signature(system, found)
+    key = (signature(system, found), implicit and tuple(sorted(system.dampers)))
     if key not in runs:
-        forces = trace_forces(system, found)
+        forces = trace_forces(system, found, implicit=implicit)
         body = _body(system.chain, forces)
         runs[key] = (forces, body, build.load(body, _KEY_LINE))
     forces, body, function = runs[key]
@@ -169,14 +163,36 @@ def compiled_stepper(system: System) -> CompiledStepper | None:
     return CompiledStepper(system, function, body, forces.table(found, batch))
 
 
+def implicit_step(chain: Chain, forces: ForceTrace) -> tuple[Graph, list, list]:
+    """The implicit-damping velocity update and recorded force, traced in the force graph.
+
+    As `ImplicitDampingEuler.step`: ``(M + dt D) v_next = M (v + dt a0)`` with ``M`` the
+    joint-space inertia (traced CRBA) and ``a0`` the accelerations without the dampers
+    (inputs ``a[k]``); the recorded force is ``tau0 - D v`` (``tau0``: inputs ``tau[k]``).
+    """
+    g, D = forces.graph, forces.damping
+    assert D is not None
+    n = chain.nv
+    q, v, tau, a = ([g.input(f"{name}[{k}]") for k in range(n)] for name in ("q", "v", "tau", "a"))
+    dt = g.input("dt")
+    M = trace_crba(chain.model, q, g)
+    A = [[M[i][j] + dt * D[i][j] for j in range(n)] for i in range(n)]
+    moved = [v[k] + dt * a[k] for k in range(n)]
+    rhs = [total((M[i][j] * moved[j] for j in range(n)), g) for i in range(n)]
+    recorded = [tau[i] - total((D[i][j] * v[j] for j in range(n)), g) for i in range(n)]
+    return g, solve_spd(A, rhs, g), recorded
+
+
 def _body(chain: Chain, forces: ForceTrace) -> str:
     return codegen.run_source(
         n=chain.nv,
+        parameters=len(forces.sources),
         forces=(forces.graph, forces.tau),
-        aba=aba_lines(chain),
+        aba=traced_aba(chain),
         rates=(forces.rates, [slot.rate for slot in forces.slots]),
         gains=[slot.gain for slot in forces.slots],
         paper=paper_matrix(chain),
+        implicit=None if forces.damping is None else implicit_step(chain, forces),
     )
 
 
@@ -184,7 +200,9 @@ def paper_matrix(chain: Chain) -> np.ndarray | None:
     """The chain's ``T`` if the compiled run records paper coordinates, else None.
 
     None for a non-planar chain and for ``T = I`` (the paper records are the joint ones).
+    Asked once per chain (``chain.paper`` is not free).
     """
-    if not chain.is_planar or np.array_equal(chain.paper.T, np.eye(chain.nv)):
-        return None
-    return chain.paper.T
+    if chain not in _PAPER:
+        planar = chain.is_planar and not np.array_equal(chain.paper.T, np.eye(chain.nv))
+        _PAPER[chain] = (chain.paper.T if planar else None,)
+    return _PAPER[chain][0]
