@@ -4,32 +4,38 @@ An axis is ``NAME=START:STOP:NUM`` (``:log`` for geometric spacing) or ``NAME=V1
 NAME is a paper coordinate (its initial value, e.g. ``phi1``; ``v0.phi2`` for a rate), a
 paper symbol of a force entry (``c_x``, ``k0``, ``E1``, ``k_y`` ... see
 `scenario.SYMBOLS`), or ``relay.NAME``, ``damping.NAME``, ``stiffness.NAME``; join
-names with ``+`` to set several to the same value (``E1+E2``). Masses cannot vary in a batch.
+names with ``+`` to set several to the same value (``E1+E2``). A model parameter of the
+scenario's chain (``m0``, ``m1``, ``l1``, ``com1``, ``J`` ... the keys of `Scenario.params`)
+varies too.
 
-The grid runs as batches of `exochain.simulate_batch` (members that diverge are recorded as
-``diverged``), each member is classified by `exochain.analyze` over the scenario's window
-(``unclassified`` when it has fewer than two cycles). `exochain.scenarios.sweep_files.save`
-writes a heatmap PNG and the grid as ``.npz`` and ``.csv``.
+`sweep` maps one or two axes in memory, chunk by chunk through
+`exochain.scenarios.members.evaluate` (the unit of work of every sweep);
+`exochain.scenarios.study` runs designs of any size (`exochain.scenarios.design`) on Dask into
+a zarr store. `exochain.scenarios.sweep_files.save` writes a heatmap PNG and the grid as
+``.npz`` and ``.csv``.
 """
 
 from __future__ import annotations
 
 import math
 import sys
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from exochain.analysis.sync import SyncMode, analyze
-from exochain.errors import ExochainError, ScenarioError
-from exochain.forces import Relay, Spring, ViscousDamping
+from exochain.errors import ScenarioError
 from exochain.limits import check_memory
+from exochain.models.loading import check_parameters
+from exochain.scenarios.members import (
+    MODEL,
+    MODES,
+    TARGETS,
+    RunOptions,
+    evaluate,
+    model_names,
+)
 from exochain.scenarios.scenario import FORCE_KINDS, SYMBOLS, Scenario
-from exochain.scenarios.scenario_run import load_chain
-from exochain.simulation import INTEGRATORS, SimulationOptions, simulate_batch
-
-MODES = (*(m.value for m in SyncMode), "diverged", "unclassified")
-_TARGETS = ("q0", "v0", *FORCE_KINDS)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -39,7 +45,8 @@ class Axis:
     Attributes:
         name: The axis as written, e.g. ``"c_x"`` or ``"E1+E2"``.
         targets: ``(kind, index)`` of each scenario entry it sets, kind one of ``q0``, ``v0``,
-            ``relay``, ``damping``, ``stiffness``.
+            ``relay``, ``damping``, ``stiffness`` (index: the coordinate) or ``model`` (index:
+            into `model_names`).
         values: The values, in the unit of the entries.
         log: Geometric spacing (drawn on a log axis).
     """
@@ -50,24 +57,48 @@ class Axis:
     log: bool = False
 
 
+def base_value(scenario: Scenario, target: tuple[str, int]) -> float:
+    """The scenario's own value of one target of an `Axis`."""
+    kind, i = target
+    if kind == MODEL:
+        return float(scenario.params[model_names(scenario)[i]])
+    values = scenario.force_vector(kind) if kind in FORCE_KINDS else getattr(scenario, kind)
+    return float(values[i])
+
+
+def check_values(
+    scenario: Scenario, targets: tuple[tuple[str, int], ...], values: np.ndarray
+) -> None:
+    """Refuse model-parameter values the model refuses (a mass <= 0, ...), before any run."""
+    for kind, i in targets:
+        if kind == MODEL and values.size:
+            name = model_names(scenario)[i]
+            for value in (values.min(), values.max()):
+                check_parameters({name: float(value)})
+
+
 def resolve(scenario: Scenario, name: str) -> tuple[tuple[str, int], ...]:
     """The scenario entries a sweep NAME sets (see the module notes)."""
     targets = []
+    models = model_names(scenario)
     for part in name.split("+"):
         kind, _, coord = part.rpartition(".")
-        if kind in _TARGETS and coord in scenario.coords:
+        if kind in TARGETS and coord in scenario.coords:
             targets.append((kind, scenario.coords.index(coord)))
         elif not kind and part in scenario.coords:
             targets.append(("q0", scenario.coords.index(part)))
         elif not kind and any(part in SYMBOLS[scenario.model][k] for k in FORCE_KINDS):
             kind = next(k for k in FORCE_KINDS if part in SYMBOLS[scenario.model][k])
             targets.append((kind, SYMBOLS[scenario.model][kind].index(part)))
+        elif not kind and part in models:
+            targets.append((MODEL, models.index(part)))
         else:
             symbols = [s for k in FORCE_KINDS for s in SYMBOLS[scenario.model][k] if s]
             raise ScenarioError(
                 f"sweep parameter {part!r} is unknown for {scenario.model}; accepted: a "
                 f"coordinate ({', '.join(scenario.coords)}), v0.COORD, a symbol "
-                f"({', '.join(symbols)}) or relay|damping|stiffness.COORD; join with '+'"
+                f"({', '.join(symbols)}), a model parameter ({', '.join(models)}) or "
+                "relay|damping|stiffness.COORD; join with '+'"
             )
     return tuple(targets)
 
@@ -98,6 +129,7 @@ def parse_axis(scenario: Scenario, spec: str) -> Axis:
         ) from None
     if not np.all(np.isfinite(values)):
         raise ScenarioError(f"sweep axis {spec!r}: non-finite values")
+    check_values(scenario, targets, values)
 
     return Axis(name=name, targets=targets, values=tuple(float(v) for v in values), log=log)
 
@@ -142,6 +174,19 @@ class SweepResult:
         return {str(n): int(c) for n, c in zip(names, counts, strict=True)}
 
 
+def check_targets(names: Sequence[str], targets: Sequence[tuple[tuple[str, int], ...]]) -> None:
+    """Refuse two axes that set the same parameter."""
+    seen: dict[tuple[str, int], str] = {}
+    for name, axis_targets in zip(names, targets, strict=True):
+        for target in axis_targets:
+            if target in seen:
+                raise ScenarioError(
+                    f"sweep axes {seen[target]!r} and {name!r} set the same parameter; "
+                    "accepted: axes over different parameters"
+                )
+            seen[target] = name
+
+
 def sweep(
     scenario: Scenario,
     x: Axis,
@@ -154,7 +199,7 @@ def sweep(
     threads: int = 1,
     progress: bool = True,
 ) -> SweepResult:
-    """Map the final mode of ``scenario`` over the grid of ``x`` (and ``y``).
+    """Map the final mode of ``scenario`` over the grid of ``x`` (and ``y``), in memory.
 
     Args:
         scenario: The scenario: its model, forces, initial state and analysis.
@@ -164,123 +209,47 @@ def sweep(
             used only if it fits; else analyze's default (the last third).
         dt: Time step, s; records are kept about every 0.01 s.
         integrator: An integrator of `exochain.simulate_batch` (`exochain.INTEGRATORS`).
-        chunk: Members per `simulate_batch` call (the progress bar's step).
-        threads: Worker threads of `simulate_batch`. One is the default: Pinocchio's parallel
-            ABA gains little on two cores and slows down many-fold when they are shared.
+        chunk: Members per `evaluate` call (the progress bar's step).
+        threads: Worker threads of `simulate_batch` (see `RunOptions`).
         progress: Show a progress bar on stderr.
     """
     from tqdm import tqdm
 
     t_end = scenario.t_end if t_end is None else t_end
-    size = _check(x, y, integrator=integrator, t_end=t_end, dt=dt, threads=threads)
-    window = scenario.window if scenario.window and scenario.window[1] <= t_end else None
-    chain = load_chain(scenario)
-    out: list[tuple[str, float, float, float]] = []
+    options = RunOptions(t_end=t_end, dt=dt, integrator=integrator, threads=threads)
+    axes = [x] if y is None else [x, y]
+    check_targets([a.name for a in axes], [a.targets for a in axes])
+    size = len(x.values) * (len(y.values) if y else 1)
+    # Per member: its mode (a short text in a list), eight floats, the grid's share.
+    check_memory(
+        size * 200.0,
+        what=f"a sweep of {size:,} members",
+        remedy="fewer values per axis (NUM), or a coarser grid",
+    )
+    # Grid point b is x.values[b % nx], y.values[b // nx]: x varies fastest.
+    nx = len(x.values)
+    ys = y.values if y else (math.nan,)
+    grid = np.array([(x.values[b % nx], ys[b // nx]) for b in range(size)])[:, : len(axes)]
+    outputs: list[dict[str, np.ndarray]] = []
     bar = tqdm(
         total=size, desc=f"sweep {scenario.name}", unit="run", file=sys.stderr, disable=not progress
     )
     for lo in range(0, size, chunk):
-        part = range(lo, min(lo + chunk, size))
-        arrays = _member_arrays(scenario, x, y, part)
-        traj = simulate_batch(
-            chain,
-            arrays["q0"],
-            arrays["v0"],
-            forces=[
-                Relay(arrays["relay"]),
-                ViscousDamping(arrays["damping"]),
-                Spring(arrays["stiffness"]),
-            ],
-            t_end=t_end,
-            dt=dt,
-            integrator=integrator,
-            model_forces=False,
-            record_every=max(1, round(0.01 / dt)),
-            on_divergence="nan",
-            threads=threads,
-        )
-        assert traj.q_paper is not None and traj.v_paper is not None
-        members = zip(traj.q_paper, traj.v_paper, strict=True)
-        out.extend(_member(traj.t, q, v, scenario, window) for q, v in members)
-        bar.update(part.stop - part.start)
+        part = grid[lo : lo + chunk]
+        outputs.append(evaluate(scenario, [a.targets for a in axes], part, options))
+        bar.update(len(part))
     bar.close()
-    modes, phase, locking, ts = zip(*out, strict=True)
-    shape = (len(y.values) if y else 1, len(x.values))
+    shape = (len(y.values) if y else 1, nx)
+    joined = {k: np.concatenate([o[k] for o in outputs]).reshape(shape) for k in outputs[0]}
     return SweepResult(
         scenario=scenario,
         x=x,
         y=y,
-        modes=np.array(modes).reshape(shape),
-        phase_difference_deg=np.array(phase, dtype=float).reshape(shape),
-        locking_value=np.array(locking, dtype=float).reshape(shape),
-        time_to_sync_s=np.array(ts, dtype=float).reshape(shape),
+        modes=np.array(MODES)[joined["mode"]],
+        phase_difference_deg=joined["phase_difference_deg"],
+        locking_value=joined["locking_value"],
+        time_to_sync_s=joined["time_to_sync_s"],
         t_end=t_end,
         dt=dt,
         integrator=integrator,
     )
-
-
-def _check(
-    x: Axis, y: Axis | None, *, integrator: str, t_end: float, dt: float, threads: int
-) -> int:
-    """Check a sweep's options before any work; return its number of members."""
-    if integrator not in INTEGRATORS:
-        raise ScenarioError(f"sweep integrator {integrator!r}: accepted: {', '.join(INTEGRATORS)}")
-    SimulationOptions(t_end=t_end, dt=dt)  # raises on a bad duration or step
-    if isinstance(threads, bool) or not isinstance(threads, int | np.integer) or threads < 1:
-        raise ScenarioError(f"threads={threads!r}: accepted: an integer >= 1")
-    if y is not None and set(x.targets) & set(y.targets):
-        raise ScenarioError(
-            f"sweep axes {x.name!r} and {y.name!r} set the same parameter; accepted: two axes "
-            "over different parameters"
-        )
-    size = len(x.values) * (len(y.values) if y else 1)
-    # Per member: its mode (a short text in a list), three floats, the grid's share.
-    check_memory(
-        size * 160.0,
-        what=f"a sweep of {size:,} members",
-        remedy="fewer values per axis (NUM), or a coarser grid",
-    )
-    return size
-
-
-def _member_arrays(
-    scenario: Scenario, x: Axis, y: Axis | None, members: range
-) -> dict[str, np.ndarray]:
-    """The scenario's q0, v0 and force vectors of some grid points, (B, n) each.
-
-    Grid point ``b`` is ``x.values[b % nx]``, ``y.values[b // nx]``: x varies fastest.
-    """
-    ys = y.values if y else (math.nan,)
-    nx = len(x.values)
-    grid = [(x.values[b % nx], ys[b // nx]) for b in members]
-    base = {
-        k: np.array(scenario.force_vector(k) if k in FORCE_KINDS else getattr(scenario, k))
-        for k in _TARGETS
-    }
-    arrays = {k: np.tile(v, (len(grid), 1)) for k, v in base.items()}
-    for b, (xv, yv) in enumerate(grid):
-        for axis, value in ((x, xv), (y, yv)):
-            for kind, i in axis.targets if axis else ():
-                arrays[kind][b, i] = value
-    return arrays
-
-
-def _member(
-    t: np.ndarray,
-    q: np.ndarray,
-    v: np.ndarray,
-    scenario: Scenario,
-    window: tuple[float, float] | None,
-) -> tuple[str, float, float, float]:
-    """Mode, phase difference, locking value and time to sync (NaN: none) of one member."""
-    if not np.isfinite(q).all():
-        return "diverged", math.nan, math.nan, math.nan
-    i, j = (scenario.coords.index(n) for n in scenario.pair)
-    method = scenario.method
-    try:
-        r = analyze(t, q[:, i], q[:, j], v1=v[:, i], v2=v[:, j], method=method, window=window)
-    except ExochainError:
-        return "unclassified", math.nan, math.nan, math.nan
-    ts = math.nan if r.time_to_sync_s is None else r.time_to_sync_s
-    return r.mode.value, r.phase_difference_deg, r.locking_value, ts

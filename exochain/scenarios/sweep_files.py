@@ -17,8 +17,7 @@ import numpy as np
 
 from exochain._io import make_folder, to_json, write_files
 from exochain.output.figures import png_bytes
-from exochain.scenarios.scenario import FORCE_KINDS
-from exochain.scenarios.sweep import MODES, Axis, SweepResult
+from exochain.scenarios.sweep import MODES, Axis, SweepResult, base_value
 
 COLORS = ("#2b6cb0", "#e07b39", "#6aa84f", "#bbbbbb", "#f1e6b8", "#222222", "#ffffff")
 
@@ -34,10 +33,7 @@ def _edges(axis: Axis) -> np.ndarray:
 
 
 def _scenario_value(result: SweepResult, axis: Axis) -> float:
-    kind, i = axis.targets[0]
-    scenario = result.scenario
-    values = scenario.force_vector(kind) if kind in FORCE_KINDS else getattr(scenario, kind)
-    return float(values[i])
+    return base_value(result.scenario, axis.targets[0])
 
 
 def heatmap_png(result: SweepResult) -> bytes:

@@ -42,9 +42,9 @@ def test_names_resolve_to_scenario_entries(fig3: Scenario) -> None:
 
 def test_unknown_names_list_what_is_accepted(fig3: Scenario) -> None:
     with pytest.raises(
-        ScenarioError, match=r"sweep parameter 'm1' is unknown for model1; accepted"
+        ScenarioError, match=r"sweep parameter 'm9' is unknown for model1; accepted"
     ):
-        resolve(fig3, "m1")
+        resolve(fig3, "m9")
     with pytest.raises(ScenarioError, match=r"\(E1, E2, k0, k1, k2, c_x\)"):
         resolve(fig3, "E1+c_y")
 
@@ -189,7 +189,7 @@ def test_cli_sweep(tmp_path: Path) -> None:
     ("argv", "fragment"),
     [
         (["sweep", "fig7", "--x", "k0=1,2"], "unknown scenario 'fig7'; available: fig2"),
-        (["sweep", "fig2", "--x", "m0=1,2"], "sweep parameter 'm0' is unknown"),
+        (["sweep", "fig2", "--x", "m9=1,2"], "sweep parameter 'm9' is unknown"),
         (["sweep", "fig2", "--x", "k0=1:2"], "sweep axis 'k0=1:2': accepted"),
     ],
 )

@@ -1,53 +1,111 @@
-"""``exochain sweep``: the final synchronization mode over a grid of one or two parameters."""
+"""``exochain sweep``: the final synchronization mode over a grid or a sample of parameters."""
 
 from __future__ import annotations
 
 import argparse
+import sys
 
-from exochain.scenarios import sweep, sweep_files
+from exochain.errors import ScenarioError
+from exochain.scenarios import design, members, study, sweep, sweep_views
 from exochain.scenarios.reproduce import DEFAULT_OUT
-from exochain.scenarios.scenario import load_scenario
+from exochain.scenarios.scenario import Scenario, load_scenario
+from exochain.scenarios.store import open_sweep
 from exochain.simulation import INTEGRATORS
 
 NAME = "sweep"
-HELP = "map the final synchronization mode over a grid of parameters"
-DESCRIPTION: str | None = None
+HELP = "map the final synchronization mode over a grid or a sample of parameters"
+DESCRIPTION: str | None = (
+    "Runs every member (chunks of --chunk members, each one simulate_batch call) in this "
+    "process, on a local Dask cluster (--scheduler local:N) or on a running one "
+    "(--scheduler tcp://HOST:PORT), into OUT/NAME.zarr (an xarray Dataset; rerunning the same "
+    "command resumes it), then writes the heatmap (a facet grid over a third axis) and a CSV."
+)
+AXIS = "NAME=START:STOP:NUM[:log]"
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
-    """Add the scenario, the axes and the run options."""
+    """Add the scenario, the design and the run options."""
     parser.add_argument("scenario", help="a scenario name (fig3) or a .toml path")
     parser.add_argument(
         "--x",
-        required=True,
-        metavar="NAME=START:STOP:NUM[:log]",
+        metavar=AXIS,
         help="first axis, e.g. c_x=10:10000:13:log, phi1=-0.3:0.3:13 or E1+E2=0.2,0.5",
     )
-    parser.add_argument("--y", metavar="NAME=START:STOP:NUM[:log]", help="second axis")
+    parser.add_argument("--y", metavar=AXIS, help="second axis")
+    parser.add_argument(
+        "--axis",
+        action="append",
+        default=[],
+        metavar=AXIS,
+        help="a further axis (repeat: a grid over all); any parameter, incl. m0, m1, l1",
+    )
+    parser.add_argument(
+        "--sample", metavar="random:N|lhs:N", help="N members drawn over the --range's"
+    )
+    parser.add_argument(
+        "--range",
+        action="append",
+        default=[],
+        metavar="NAME=LOW:HIGH[:log]",
+        help="a sampled parameter's range (repeat)",
+    )
+    parser.add_argument("--seed", type=int, default=0, help="the sampler's seed (0)")
     parser.add_argument("--out", default=DEFAULT_OUT, metavar="DIR")
+    parser.add_argument("--name", help="the store's name (default: SCENARIO-sweep-AXES)")
     parser.add_argument("--t-end", type=float, help="duration of each run, s (the scenario's)")
     parser.add_argument("--dt", type=float, default=2e-3, help="time step, s (0.002)")
     parser.add_argument("--integrator", default="semi-implicit", choices=INTEGRATORS)
     parser.add_argument("--threads", type=int, default=1, help="simulate_batch threads (1)")
+    parser.add_argument(
+        "--chunk", type=int, default=study.DEFAULT_CHUNK, help="members per task (1000)"
+    )
+    parser.add_argument(
+        "--scheduler",
+        default="in-process",
+        metavar="in-process|local:N|tcp://HOST:PORT",
+        help="where the chunks run (in-process)",
+    )
+
+
+def _design(scenario: Scenario, args: argparse.Namespace) -> design.Design:
+    axes = [a for a in (args.x, args.y) if a is not None] + list(args.axis)
+    if args.y is not None and args.x is None:
+        raise ScenarioError("--y needs --x; accepted: --x, then --y and --axis")
+    if args.sample is None:
+        if args.range:
+            raise ScenarioError("--range needs --sample random:N or lhs:N")
+        return design.grid([sweep.parse_axis(scenario, spec) for spec in axes])
+    if axes:
+        raise ScenarioError("--sample takes --range NAME=LOW:HIGH, not --x, --y or --axis")
+    sampler, n = design.parse_sample(args.sample)
+    ranges = [design.parse_range(scenario, spec) for spec in args.range]
+    return design.sampled(ranges, sampler=sampler, n=n, seed=args.seed)
 
 
 def handle(args: argparse.Namespace) -> int:
-    """Sweep, save the heatmap and the grid, print the counts per mode and the files."""
+    """Run the study into its store, print the counts per mode, write the views."""
     scenario = load_scenario(args.scenario)
-    x = sweep.parse_axis(scenario, args.x)
-    y = None if args.y is None else sweep.parse_axis(scenario, args.y)
-    result = sweep.sweep(
-        scenario,
-        x,
-        y,
-        t_end=args.t_end,
-        dt=args.dt,
-        integrator=args.integrator,
-        threads=args.threads,
+    t_end = scenario.t_end if args.t_end is None else args.t_end
+    options = members.RunOptions(
+        t_end=t_end, dt=args.dt, integrator=args.integrator, threads=args.threads
     )
-    paths = sweep_files.save(result, args.out)
-    counts = ", ".join(f"{mode}: {n}" for mode, n in result.counts().items())
-    print(f"{scenario.name}: {result.modes.size} runs; {counts}")
-    for path in paths.values():
-        print(f"wrote {path}")
+    chosen = _design(scenario, args)
+    run = study.run_study(
+        scenario,
+        chosen,
+        options,
+        out=args.out,
+        name=args.name,
+        chunk=args.chunk,
+        scheduler=args.scheduler,
+        echo=lambda line: print(line, file=sys.stderr),
+    )
+    ds = open_sweep(run.path)
+    found = sorted(sweep_views.counts(ds).items())
+    print(f"{scenario.name}: {chosen.size} runs; " + ", ".join(f"{m}: {n}" for m, n in found))
+    print(f"wrote {run.path} ({run.computed} of {run.chunks} chunks computed now)")
+    if chosen.size <= study.FILES_LIMIT:
+        stem = args.name or chosen.stem(scenario)
+        for path in sweep_views.save_views(ds, scenario, chosen, options, args.out, stem).values():
+            print(f"wrote {path}")
     return 0

@@ -1,0 +1,179 @@
+"""Where a sweep's chunks run: in this process, or on a Dask distributed cluster.
+
+Each chunk is one `ChunkTask`: a block of members, run by `run_chunk` (one
+`exochain.scenarios.sweep.evaluate` call: one `simulate_batch` per distinct model, then the
+sync analysis), returning a few small arrays. `executor_for` reads ``--scheduler``:
+
+- ``in-process`` (the default): Dask's synchronous scheduler in this process; nothing to
+  start, no server, works offline.
+- ``local:N``: a `distributed.LocalCluster` of N worker processes of one thread each (the
+  members of a chunk already run as one batch), on this machine, closed at the end.
+- ``tcp://HOST:PORT`` (or ``tls://``): a running scheduler (``dask scheduler`` and
+  ``dask worker``, dask-jobqueue on SLURM/PBS, dask-kubernetes ...); the workers need exochain
+  installed at the same version.
+
+A `Distributed` executor keeps about two tasks per worker thread in flight and hands the
+results back as they complete. A task whose worker dies is rescheduled by the Dask scheduler
+(up to its ``distributed.scheduler.allowed-failures``, 3 by default); a task that raises is
+retried `RETRIES` times.
+"""
+
+from __future__ import annotations
+
+import logging
+import re
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+import numpy as np
+
+from exochain.errors import ScenarioError
+from exochain.scenarios.members import RunOptions, evaluate
+from exochain.scenarios.scenario import Scenario
+
+RETRIES = 2
+SCHEDULERS = "in-process, local:N (N worker processes) or tcp://HOST:PORT"
+_ADDRESS = re.compile(r"(tcp|tls)://[A-Za-z0-9.\-\[\]:]+:[0-9]{1,5}")
+
+
+@dataclass(frozen=True, kw_only=True, eq=False)
+class ChunkTask:
+    """One chunk of a sweep, as sent to a worker.
+
+    Attributes:
+        scenario: The scenario every member starts from.
+        targets: Per column of ``values``, the scenario entries it sets.
+        values: (B, k) the members' values.
+        options: The run.
+    """
+
+    scenario: Scenario
+    targets: tuple[tuple[tuple[str, int], ...], ...]
+    values: np.ndarray
+    options: RunOptions
+
+
+def run_chunk(task: ChunkTask) -> dict[str, np.ndarray]:
+    """Run one chunk (on a worker): `exochain.scenarios.sweep.evaluate` of its members."""
+    return evaluate(task.scenario, task.targets, task.values, task.options)
+
+
+class Executor(Protocol):
+    """Runs chunks and yields ``(index, result)`` as each completes, in any order."""
+
+    workers: int
+
+    def describe(self) -> str:
+        """Where the chunks run, e.g. ``"2 worker processes (local:2)"``."""
+        ...
+
+    def run(self, tasks: Iterable[tuple[int, ChunkTask]]) -> Iterator[tuple[int, Any]]:
+        """Run ``tasks``; yield each one's index and `run_chunk` result."""
+        ...
+
+    def close(self) -> None:
+        """Release the cluster (if this executor started it) and the client."""
+        ...
+
+
+class InProcess:
+    """Chunks one after the other in this process (Dask's synchronous scheduler)."""
+
+    workers = 1
+
+    def describe(self) -> str:
+        """This process."""
+        return "this process (in-process)"
+
+    def run(self, tasks: Iterable[tuple[int, ChunkTask]]) -> Iterator[tuple[int, Any]]:
+        """Run each task as a Dask delayed call on the synchronous scheduler."""
+        import dask
+
+        for index, task in tasks:
+            yield index, dask.delayed(run_chunk)(task).compute(scheduler="synchronous")
+
+    def close(self) -> None:
+        """Nothing to release."""
+
+
+class Distributed:
+    """Chunks on a Dask distributed cluster through a `distributed.Client`."""
+
+    def __init__(self, client: Any, label: str, cluster: Any = None) -> None:
+        self.client = client
+        self.cluster = cluster
+        self.label = label
+        threads = client.nthreads()
+        self.workers = max(1, sum(threads.values()))
+
+    def describe(self) -> str:
+        """The cluster's worker threads and address."""
+        return f"{self.workers} worker thread(s) ({self.label})"
+
+    def run(self, tasks: Iterable[tuple[int, ChunkTask]]) -> Iterator[tuple[int, Any]]:
+        """Submit about two tasks per worker thread ahead; yield results as they complete."""
+        from distributed import as_completed
+
+        pending = iter(tasks)
+        index_of: dict[str, int] = {}
+
+        def submit() -> Any:
+            item = next(pending, None)
+            if item is None:
+                return None
+            future = self.client.submit(run_chunk, item[1], retries=RETRIES, pure=False)
+            index_of[future.key] = item[0]
+            return future
+
+        first = [f for f in (submit() for _ in range(2 * self.workers)) if f is not None]
+        completed = as_completed(first, with_results=True)
+        for future, result in completed:
+            yield index_of.pop(future.key), result
+            following = submit()
+            if following is not None:
+                completed.add(following)
+
+    def close(self) -> None:
+        """Close the client, and the cluster if this executor started it."""
+        self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
+
+
+def executor_for(spec: str) -> Executor:
+    """The executor ``--scheduler SPEC`` names (see the module notes).
+
+    Raises:
+        ScenarioError: An unknown form, N not a positive integer, or a scheduler that does not
+            answer within 10 s.
+    """
+    if spec == "in-process":
+        return InProcess()
+    kind, _, count = spec.partition(":")
+    if kind == "local":
+        if not (count.isdigit() and 1 <= int(count) <= 1024):
+            raise ScenarioError(f"--scheduler {spec!r}: accepted: local:N with 1 <= N <= 1024")
+        from distributed import Client, LocalCluster
+
+        cluster = LocalCluster(
+            n_workers=int(count),
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.ERROR,
+        )
+        return Distributed(Client(cluster), spec, cluster)
+    if not _ADDRESS.fullmatch(spec):
+        raise ScenarioError(f"--scheduler {spec!r}: accepted: {SCHEDULERS}")
+    from distributed import Client
+
+    try:
+        client = Client(spec, timeout="10s")
+    except (OSError, TimeoutError) as exc:
+        reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise ScenarioError(
+            f"--scheduler {spec!r}: no Dask scheduler answers ({reason}); accepted: the address "
+            "of a running `dask scheduler`, or in-process, or local:N"
+        ) from None
+    return Distributed(client, spec)

@@ -1,0 +1,223 @@
+"""The zarr store of a sweep: an xarray Dataset written chunk by chunk, resumable.
+
+``NAME.zarr`` (zarr format 3) holds one `xarray.Dataset`: its dimensions are the design's axes
+(each a coordinate with its values) or ``member`` (the sampled parameters as coordinates along
+it); per member the variables ``mode`` (int8 index into the ``labels`` attribute,
+`exochain.scenarios.sweep.MODES`), each of `exochain.scenarios.sweep.MEASURES` (float64, NaN
+where not defined) and ``diverged`` (bool), and the completion mask ``done``. The attributes
+give the scenario, its parameters, the run options, the design and exochain's version; the
+``exochain_sweep`` attribute is the fingerprint (JSON) that a rerun must match.
+
+The store is created whole (its metadata and coordinates written into a temporary folder,
+then renamed into place), its zarr chunks are the design's blocks, and `SweepStore.write`
+writes a block's variables as one region, then its ``done`` region: a block counts as done only
+once its values are on disk, so a run killed at any point resumes with the blocks not done.
+A store is never rewritten by another design: a different fingerprint is refused.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from exochain._io import jsonable, make_folder, output_path, temporary_name
+from exochain._version import __version__
+from exochain.errors import OutputError
+from exochain.scenarios.design import Block, Design
+from exochain.scenarios.members import MEASURES, MODES, RunOptions
+from exochain.scenarios.scenario import Scenario
+
+FORMAT = "exochain-sweep/1"
+VARIABLES = ("mode", *MEASURES, "diverged")
+BYTES_PER_MEMBER = 1 + 8 * len(MEASURES) + 1 + 1  # mode, measures, diverged, done
+_UNITS = {
+    "phase_difference_deg": "deg",
+    "time_to_sync_s": "s",
+    "frequency1_hz": "Hz",
+    "frequency2_hz": "Hz",
+}
+
+
+def fingerprint(scenario: Scenario, design: Design, options: RunOptions) -> str:
+    """What makes two sweeps the same, as JSON: the runs' scenario, design and options."""
+    runs = {
+        "model": scenario.model,
+        "params": dict(scenario.params),
+        "coords": scenario.coords,
+        **{k: getattr(scenario, k) for k in ("relay", "damping", "stiffness", "q0", "v0")},
+        "pair": scenario.pair,
+        "method": scenario.method,
+        "window": scenario.window,
+    }
+    options_data = {"t_end": options.t_end, "dt": options.dt, "integrator": options.integrator}
+    data = {
+        "format": FORMAT,
+        "scenario": {"name": scenario.name, "runs": runs},
+        "design": design.describe(),
+        "options": options_data,
+    }
+    return json.dumps(jsonable(data), sort_keys=True)
+
+
+def _template(
+    scenario: Scenario, design: Design, options: RunOptions, chunks: tuple[int, ...]
+) -> Any:
+    import dask.array as da
+    import xarray as xr
+
+    dims, shape = design.dims, design.shape
+    coords: dict[str, Any] = {}
+    if design.samples is None:
+        for axis in design.axes:
+            attrs = {"targets": json.dumps(axis.targets), "log": int(axis.log)}
+            coords[axis.name] = xr.Variable((axis.name,), np.array(axis.values), attrs)
+    else:
+        coords["member"] = np.arange(design.size)
+        for column, r in enumerate(design.ranges):
+            attrs = {"targets": json.dumps(r.targets), "low": r.low, "high": r.high}
+            coords[r.name] = xr.Variable(("member",), design.samples[:, column], attrs)
+
+    def empty(dtype: Any) -> Any:
+        return (dims, da.zeros(shape, dtype=dtype, chunks=chunks))
+
+    variables = {"mode": empty(np.int8), **{m: empty(float) for m in MEASURES}}
+    variables |= {"diverged": empty(bool), "done": empty(bool)}
+    ds = xr.Dataset(variables, coords=coords)
+    ds["mode"].attrs["labels"] = list(MODES)
+    ds["done"].attrs["description"] = "the member is computed"
+    for name, unit in _UNITS.items():
+        ds[name].attrs["units"] = unit
+    for leg, coord in zip("12", scenario.pair, strict=True):
+        ds[f"frequency{leg}_hz"].attrs["coordinate"] = coord
+        ds[f"amplitude{leg}"].attrs["coordinate"] = coord
+    ds.attrs.update(
+        exochain_sweep=fingerprint(scenario, design, options),
+        scenario=scenario.name,
+        model=scenario.model,
+        pair=list(scenario.pair),
+        parameters=json.dumps(jsonable(scenario.paper_params()), sort_keys=True),
+        options=json.dumps(jsonable(vars(options)), sort_keys=True),
+        design=json.dumps(jsonable(design.describe()), sort_keys=True),
+        exochain_version=__version__,
+    )
+    return ds
+
+
+class SweepStore:
+    """A sweep's open zarr store: its blocks, which are done, and region writes."""
+
+    def __init__(self, path: Path, design: Design, chunks: tuple[int, ...]) -> None:
+        self.path = path
+        self.design = design
+        self.chunks = chunks
+        self.blocks: list[Block] = design.blocks(chunks)
+
+    def missing(self) -> list[int]:
+        """Indices into `blocks` of the blocks not yet done."""
+        import zarr
+
+        done = np.asarray(zarr.open_array(str(self.path / "done"), mode="r")[...])
+        return [i for i, block in enumerate(self.blocks) if not done[block].all()]
+
+    def write(self, index: int, results: Mapping[str, np.ndarray]) -> None:
+        """Write block ``index``'s results (flat arrays, C order), then mark it done."""
+        import xarray as xr
+
+        block = self.blocks[index]
+        shape = tuple(s.stop - s.start for s in block)
+        dims = self.design.dims
+        region = dict(zip(dims, block, strict=True))
+        data = xr.Dataset({k: (dims, np.asarray(results[k]).reshape(shape)) for k in VARIABLES})
+        done = xr.Dataset({"done": (dims, np.ones(shape, dtype=bool))})
+        try:
+            data.to_zarr(self.path, region=region, mode="r+", zarr_format=3, consolidated=False)
+            done.to_zarr(self.path, region=region, mode="r+", zarr_format=3, consolidated=False)
+        except OSError as exc:
+            raise OutputError(f"cannot write into {str(self.path)!r}: {exc.strerror}") from None
+
+
+def store_path(out: str | Path, name: str) -> Path:
+    """``out/NAME.zarr``, the folder made, the name checked (`exochain._io.output_path`)."""
+    return output_path(make_folder(out), f"{name}.zarr")
+
+
+def open_store(
+    path: Path, scenario: Scenario, design: Design, options: RunOptions, *, chunk: int
+) -> SweepStore:
+    """Open the store at ``path`` for this sweep, creating it if there is none.
+
+    Raises:
+        OutputError: ``path`` is not an exochain sweep store, holds a different sweep, or
+            cannot be written.
+    """
+    expected = fingerprint(scenario, design, options)
+    if path.exists() or path.is_symlink():
+        attrs, chunks = _read_header(path)
+        if attrs.get("exochain_sweep") != expected:
+            stored = json.loads(attrs["exochain_sweep"])
+            differ = [k for k, v in json.loads(expected).items() if stored.get(k) != v]
+            raise OutputError(
+                f"{str(path)!r} holds another sweep (its {', '.join(differ)} differ); accepted: "
+                "the same command to resume it, or another --out or --name"
+            )
+        return SweepStore(path, design, chunks)
+    chunks = design.chunk_shape(chunk)
+    temporary = path.parent / temporary_name(path.name)
+    try:
+        _template(scenario, design, options, chunks).to_zarr(
+            temporary, mode="w-", compute=False, zarr_format=3, consolidated=False
+        )
+        temporary.rename(path)
+    except OSError as exc:
+        raise OutputError(f"cannot create {str(path)!r}: {exc.strerror or exc}") from None
+    finally:
+        shutil.rmtree(temporary, ignore_errors=True)
+    return SweepStore(path, design, chunks)
+
+
+def _read_header(path: Path) -> tuple[dict[str, Any], tuple[int, ...]]:
+    """The store's attributes and its zarr chunks; refuse anything else."""
+    import zarr
+
+    foreign = (
+        f"{str(path)!r} is not an exochain sweep store; accepted: a store exochain sweep "
+        "wrote, or a new --out or --name"
+    )
+    if path.is_symlink() or not path.is_dir():
+        raise OutputError(foreign)
+    try:
+        group = zarr.open_group(str(path), mode="r")
+        attrs = dict(group.attrs)
+        done = group["done"] if "done" in group else None
+        chunks = tuple(int(c) for c in done.chunks) if isinstance(done, zarr.Array) else ()
+    except Exception:  # zarr raises many kinds on a foreign or damaged folder
+        raise OutputError(foreign) from None
+    text = attrs.get("exochain_sweep")
+    if not isinstance(text, str) or not chunks:
+        raise OutputError(foreign)
+    try:
+        json.loads(text)
+    except ValueError:
+        raise OutputError(foreign) from None
+    return attrs, chunks
+
+
+def open_sweep(path: str | Path) -> Any:
+    """Open a sweep's zarr store as an `xarray.Dataset` (lazy, dask-backed).
+
+    ``ds.mode`` holds indices into ``ds.mode.attrs["labels"]``; ``ds.done`` which members are
+    computed (all, once a sweep has finished).
+
+    Raises:
+        OutputError: ``path`` is not an exochain sweep store.
+    """
+    import xarray as xr
+
+    path = Path(path)
+    _read_header(path)
+    return xr.open_zarr(path, zarr_format=3, consolidated=False)
