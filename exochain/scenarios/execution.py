@@ -141,31 +141,43 @@ class Distributed:
             self.cluster.close()
 
 
-def executor_for(spec: str) -> Executor:
-    """The executor ``--scheduler SPEC`` names (see the module notes).
+def check_scheduler(spec: str) -> int:
+    """Check the form of ``--scheduler SPEC``; return the chunks it runs at once here.
 
     Raises:
-        ScenarioError: An unknown form, N not a positive integer, or a scheduler that does not
-            answer within 10 s.
+        ScenarioError: An unknown form, or N not an integer in [1, 1024].
     """
-    if spec == "in-process":
-        return InProcess()
     kind, _, count = spec.partition(":")
+    if spec == "in-process" or _ADDRESS.fullmatch(spec):
+        return 1
     if kind == "local":
         if not (count.isdigit() and 1 <= int(count) <= 1024):
             raise ScenarioError(f"--scheduler {spec!r}: accepted: local:N with 1 <= N <= 1024")
+        return int(count)
+    raise ScenarioError(f"--scheduler {spec!r}: accepted: {SCHEDULERS}")
+
+
+def executor_for(spec: str) -> Executor:
+    """The executor ``--scheduler SPEC`` names (see the module notes), connected.
+
+    Raises:
+        ScenarioError: A bad form (`check_scheduler`), or a scheduler that does not answer
+            within 10 s.
+    """
+    processes = check_scheduler(spec)
+    if spec == "in-process":
+        return InProcess()
+    if spec.startswith("local:"):
         from distributed import Client, LocalCluster
 
         cluster = LocalCluster(
-            n_workers=int(count),
+            n_workers=processes,
             threads_per_worker=1,
             processes=True,
             dashboard_address=None,
             silence_logs=logging.ERROR,
         )
         return Distributed(Client(cluster), spec, cluster)
-    if not _ADDRESS.fullmatch(spec):
-        raise ScenarioError(f"--scheduler {spec!r}: accepted: {SCHEDULERS}")
     from distributed import Client
 
     try:

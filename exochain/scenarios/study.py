@@ -23,7 +23,13 @@ from pathlib import Path
 from exochain.errors import ScenarioError
 from exochain.limits import check_memory, format_bytes
 from exochain.scenarios.design import Design
-from exochain.scenarios.execution import ChunkTask, Executor, executor_for, run_chunk
+from exochain.scenarios.execution import (
+    ChunkTask,
+    Executor,
+    check_scheduler,
+    executor_for,
+    run_chunk,
+)
 from exochain.scenarios.members import RunOptions
 from exochain.scenarios.scenario import Scenario
 from exochain.scenarios.store import BYTES_PER_MEMBER, SweepStore, open_store, store_path
@@ -164,8 +170,7 @@ def run_study(
     """
     if isinstance(chunk, bool) or not isinstance(chunk, int) or chunk < 1:
         raise ScenarioError(f"--chunk {chunk!r}: accepted: an integer >= 1 (members per task)")
-    processes = int(scheduler.partition(":")[2]) if scheduler[:6] == "local:" else 1
-    processes = processes if 0 < processes <= 1024 else 1  # a bad N is refused below
+    processes = check_scheduler(scheduler)
     plan = estimate(
         scenario, design, options, chunks=design.chunk_shape(chunk), processes=processes
     )

@@ -1,0 +1,65 @@
+"""Members: a sweep over model parameters equals single runs of those models."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from exochain.scenarios.members import MEASURES, MODES, RunOptions, evaluate, model_names
+from exochain.scenarios.scenario import load_scenario
+from exochain.scenarios.scenario_run import run_scenario
+from exochain.scenarios.sweep import base_value, parse_axis, resolve
+
+
+def test_model_parameters_resolve() -> None:
+    fig3 = load_scenario("fig3")
+    names = model_names(fig3)
+    assert resolve(fig3, "m1") == (("model", names.index("m1")),)
+    assert resolve(fig3, "l1+l2") == (("model", names.index("l1")), ("model", names.index("l2")))
+    assert base_value(fig3, resolve(fig3, "m0")[0]) == fig3.params["m0"]
+    assert resolve(load_scenario("fig10"), "J") == (
+        ("model", model_names(load_scenario("fig10")).index("J")),
+    )
+
+
+def test_model_parameter_members_equal_single_runs_of_those_models() -> None:
+    # Four members, two distinct masses m1 and two lengths l1 (four models, four batches),
+    # against run_scenario of the scenario with those parameters: the same step, the same
+    # record interval (dt = 1 ms, every 10th step) and the same analysis.
+    fig3 = dataclasses.replace(load_scenario("fig3"), t_end=30.0)
+    m1, l1 = parse_axis(fig3, "m1=10,20"), parse_axis(fig3, "l1=0.8,1.0")
+    values = np.array([(a, b) for a in m1.values for b in l1.values])
+    options = RunOptions(t_end=fig3.t_end, dt=fig3.dt, integrator=fig3.integrator)
+    assert options.record_every == fig3.record_every
+    out = evaluate(fig3, [m1.targets, l1.targets], values, options)
+    assert set(out) == {"mode", "diverged", *MEASURES}
+    modes = set()
+    for b, (mass, length) in enumerate(values):
+        params = dict(fig3.params) | {"m1": mass, "l1": length}
+        single = run_scenario(dataclasses.replace(fig3, params=params)).sync
+        assert MODES[out["mode"][b]] == single.mode.value
+        modes.add(single.mode.value)
+        assert not out["diverged"][b]
+        np.testing.assert_allclose(
+            out["phase_difference_deg"][b], single.phase_difference_deg, atol=1e-6, equal_nan=True
+        )
+        np.testing.assert_allclose(out["locking_value"][b], single.locking_value, atol=1e-9)
+        np.testing.assert_allclose(
+            [out["frequency1_hz"][b], out["frequency2_hz"][b]], single.frequency_hz, rtol=1e-9
+        )
+        np.testing.assert_allclose(
+            [out["amplitude1"][b], out["amplitude2"][b]], single.amplitude, rtol=1e-9
+        )
+    # The masses and lengths matter: not every member ends the same.
+    lengths = {round(float(f), 6) for f in out["frequency1_hz"]}
+    assert len(lengths) == 4, (modes, lengths)
+
+
+def test_run_options_are_checked() -> None:
+    with pytest.raises(Exception, match="accepted: semi-implicit"):
+        RunOptions(t_end=1.0, integrator="euler")
+    with pytest.raises(Exception, match="threads=0"):
+        RunOptions(t_end=1.0, threads=0)
+    assert RunOptions(t_end=5.0, dt=2e-3).records() == 501
