@@ -1,0 +1,199 @@
+"""Studies on real Dask: in-process, local:2 and a tcp:// cluster agree; a killed worker and
+an interrupted run lose nothing."""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import threading
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from exochain.errors import ScenarioError
+from exochain.scenarios.design import Design, grid
+from exochain.scenarios.execution import executor_for
+from exochain.scenarios.members import RunOptions
+from exochain.scenarios.scenario import Scenario, load_scenario
+from exochain.scenarios.store import VARIABLES, open_sweep
+from exochain.scenarios.study import run_study
+from exochain.scenarios.sweep import parse_axis
+
+pytestmark = pytest.mark.slow
+T_END = 8.0
+AXES = ("k0=1,300", "E1+E2=0.5,0.75", "phi1=0.1,0.15,0.2")
+ROOT = Path(__file__).resolve().parents[2]
+SCHEDULER = ("--host", "127.0.0.1", "--port", "0", "--no-dashboard", "--scheduler-file")
+WORKER = ("--nthreads", "1", "--no-nanny", "--no-dashboard", "--name")
+
+
+@dataclasses.dataclass
+class Cluster:
+    address: str
+    workers: list[subprocess.Popen[bytes]]
+
+
+def _python(*args: str) -> list[str]:
+    return [sys.executable, "-m", *args]
+
+
+@pytest.fixture
+def cluster(tmp_path: Path) -> Iterator[Cluster]:
+    """A `dask scheduler` on 127.0.0.1 and two `dask worker` processes (no nanny, one thread)."""
+    from distributed import Client
+
+    info = tmp_path / "scheduler.json"
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    processes = [
+        subprocess.Popen(
+            [*_python("dask", "scheduler"), *SCHEDULER, str(info)],
+            env=env,
+            stderr=subprocess.DEVNULL,
+        )
+    ]
+    try:
+        deadline = time.monotonic() + 120
+        while not info.exists() and time.monotonic() < deadline:
+            time.sleep(0.2)
+        address = json.loads(info.read_text())["address"]
+        workers = [
+            subprocess.Popen(
+                [*_python("dask", "worker", address), *WORKER, f"w{i}"],
+                env=env,
+                stderr=subprocess.DEVNULL,
+            )
+            for i in range(2)
+        ]
+        processes += workers
+        with Client(address, timeout="60s") as client:
+            client.wait_for_workers(2, timeout=120)
+        yield Cluster(address=address, workers=workers)
+    finally:
+        for process in reversed(processes):
+            process.terminate()
+        for process in processes:
+            with contextlib.suppress(subprocess.TimeoutExpired):
+                process.wait(timeout=30)
+
+
+@pytest.fixture(scope="module")
+def fig3() -> Scenario:
+    return dataclasses.replace(load_scenario("fig3"), t_end=T_END)
+
+
+def three_axes(scenario: Scenario) -> Design:
+    return grid([parse_axis(scenario, spec) for spec in AXES])
+
+
+def study(scenario: Scenario, out: Path, scheduler: str, chunk: int = 2) -> Path:
+    run = run_study(
+        scenario,
+        three_axes(scenario),
+        RunOptions(t_end=T_END),
+        out=out,
+        chunk=chunk,
+        scheduler=scheduler,
+        progress=False,
+        echo=lambda line: None,
+    )
+    assert run.computed == run.chunks
+    return run.path
+
+
+def assert_identical(a: Path, b: Path) -> None:
+    left, right = open_sweep(a), open_sweep(b)
+    assert bool(left["done"].all()) and bool(right["done"].all())
+    for name in VARIABLES:
+        np.testing.assert_array_equal(left[name].values, right[name].values, err_msg=name)
+
+
+@pytest.fixture(scope="module")
+def reference(fig3: Scenario, tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return study(fig3, tmp_path_factory.mktemp("in-process"), "in-process")
+
+
+def test_local_and_tcp_clusters_give_the_in_process_results(
+    fig3: Scenario, reference: Path, cluster: Cluster, tmp_path: Path
+) -> None:
+    assert len(set(open_sweep(reference)["mode"].values.ravel())) > 1
+    assert_identical(reference, study(fig3, tmp_path / "local", "local:2"))
+    assert_identical(reference, study(fig3, tmp_path / "tcp", cluster.address))
+
+
+def test_a_worker_killed_mid_sweep_loses_nothing(
+    fig3: Scenario, reference: Path, cluster: Cluster, tmp_path: Path
+) -> None:
+    # Chunks of one member: 12 tasks; once the store holds three, one worker is killed
+    # (SIGKILL, no nanny to restart it); the scheduler gives its task to the other.
+    killed: list[int] = []
+
+    def kill_when_started() -> None:
+        import zarr
+
+        done_path = tmp_path / "kill" / "fig3-sweep-k0-E1_E2-phi1.zarr" / "done"
+        deadline = time.monotonic() + 300
+        while time.monotonic() < deadline:
+            with contextlib.suppress(Exception):
+                done = np.asarray(zarr.open_array(str(done_path), mode="r")[...])
+                if 3 <= done.sum() < done.size:
+                    cluster.workers[0].send_signal(signal.SIGKILL)
+                    killed.append(int(done.sum()))
+                    return
+            time.sleep(0.02)
+
+    watcher = threading.Thread(target=kill_when_started)
+    watcher.start()
+    path = study(fig3, tmp_path / "kill", cluster.address, chunk=1)
+    watcher.join()
+    assert killed and killed[0] < 12, "the worker was not killed mid-sweep"
+    assert cluster.workers[0].wait(timeout=30) == -signal.SIGKILL
+    assert_identical(reference, path)
+
+
+def test_an_interrupted_sweep_resumes_with_the_missing_chunks_only(
+    reference: Path, tmp_path: Path
+) -> None:
+    import zarr
+
+    argv = [*_python("exochain", "sweep", "fig3"), "--t-end", str(T_END), "--chunk", "1"]
+    argv += ["--x", AXES[0], "--y", AXES[1], "--axis", AXES[2], "--out", str(tmp_path)]
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    process = subprocess.Popen(argv, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    done_path = tmp_path / "fig3-sweep-k0-E1_E2-phi1.zarr" / "done"
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline and process.poll() is None:
+        with contextlib.suppress(Exception):
+            if np.asarray(zarr.open_array(str(done_path), mode="r")[...]).sum() >= 3:
+                break
+        time.sleep(0.02)
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=120)
+    text = err.decode()
+    assert process.returncode == 130, text
+    assert "Traceback" not in text and text.rstrip().endswith("exochain: interrupted")
+    saved = int(np.asarray(zarr.open_array(str(done_path), mode="r")[...]).sum())
+    assert 3 <= saved < 12
+    assert f"exochain: {saved} of 12 chunks are in {done_path.parent}; the same command" in text
+
+    again = subprocess.run(argv, env=env, capture_output=True, text=True, timeout=600)
+    assert again.returncode == 0, again.stderr
+    plan = re.search(r"(\d+) of 12 chunks done, computing (\d+)", again.stderr)
+    assert plan is not None and (int(plan[1]), int(plan[2])) == (saved, 12 - saved)
+    assert f"({12 - saved} of 12 chunks computed now)" in again.stdout
+    assert_identical(reference, done_path.parent)
+
+
+def test_an_unreachable_scheduler_is_one_line() -> None:
+    start = time.monotonic()
+    with pytest.raises(ScenarioError, match=r"no Dask scheduler answers") as info:
+        executor_for("tcp://127.0.0.1:9")
+    assert "\n" not in str(info.value) and time.monotonic() - start < 60
