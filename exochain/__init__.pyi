@@ -35,6 +35,7 @@ from .models import BUILTIN_MODELS, example_robot_data_robots
 from .models.loading import load_model
 from .scenarios.scenario import Scenario, available_scenarios, load_scenario
 from .scenarios.scenario_run import ScenarioRun, run_scenario
+from .scenarios.store import open_sweep
 from .simulation import INTEGRATORS, Integrator, SimulationOptions, simulate, simulate_batch
 from .simulation.trajectory import Trajectory
 
@@ -87,6 +88,7 @@ __all__ = [
     "matrix_form",
     "model_forces",
     "normal_modes",
+    "open_sweep",
     "run_scenario",
     "simulate",
     "simulate_batch",
