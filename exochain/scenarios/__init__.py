@@ -2,6 +2,7 @@
 
 Owns the scenario files (`scenario`: TOML, with the paper's claim; `data/`: Figs 2-10), their
 runs (`scenario_run`), `reproduce` (every figure: PNG, JSON, npz, HTML, summary), sweeps over
-one or two parameters (`sweep`, `sweep_files`) and free runs of any model (`run`). Imports
-everything below it; only the CLI imports it.
+one or two parameters (`sweep`, `sweep_files`) and free runs of any model (`run`); sweep studies
+of any size (`members`, `design`, `execution` on Dask, `store` in zarr, `study`, `sweep_views`).
+Imports everything below it; only the CLI imports it.
 """
