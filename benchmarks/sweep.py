@@ -8,11 +8,13 @@ two worker processes; the study is pointed at its scheduler address so that a se
 can record Dask's task stream, the workers' own compute time of every task). Fig. 3's model 1
 over a log grid of the base spring c_x and damper k0, 5 s runs at dt = 2 ms, chunks of 1000.
 
-Reported per mode: runs/s (the distributed phase, after the calibration chunk), the scheduler
-overhead per task (wall time x worker threads - the workers' compute time, per task) as a
-share of the mean task time, and the client's peak resident memory. In-process, the task time
-is that of one chunk timed alone (`evaluate`), the overhead the rest (store writes, Dask's
-synchronous call). Results also go to ``--out`` (JSON) and are printed as markdown.
+Reported per mode: runs/s (after the calibration chunk, which runs in the client), the
+overhead per task as a share of the mean task time, and the client's peak resident memory.
+On ``local:2`` the overhead is each worker's wait between the end of a task and the start of
+its next one while tasks were queued, plus the non-compute actions of the task stream
+(deserialization); in-process (Dask's ``Profiler`` times every task) it is the run's time
+outside the tasks (the store's region writes, the tasks' inputs, the progress bar). Results
+also go to ``--out`` (JSON) and are printed as markdown.
 """
 
 from __future__ import annotations
@@ -25,7 +27,6 @@ import resource
 import subprocess
 import sys
 import tempfile
-import time
 from pathlib import Path
 from typing import Any
 
@@ -45,7 +46,7 @@ def _grid(members: int) -> tuple[str, str]:
 
 def _study(members: int, out: Path, scheduler: str) -> dict[str, Any]:
     from exochain.scenarios.design import grid
-    from exochain.scenarios.members import RunOptions, evaluate
+    from exochain.scenarios.members import RunOptions
     from exochain.scenarios.scenario import load_scenario
     from exochain.scenarios.study import run_study
     from exochain.scenarios.sweep import parse_axis
@@ -56,16 +57,16 @@ def _study(members: int, out: Path, scheduler: str) -> dict[str, Any]:
     lines: list[str] = []
     result: dict[str, Any] = {"members": design.size, "scheduler": scheduler}
     if scheduler == "in-process":
-        block = design.blocks(design.chunk_shape(CHUNK))[0]
-        values = design.values(block)
-        evaluate(scenario, design.targets, values[:8], options)  # compile, warm
-        start = time.perf_counter()
-        evaluate(scenario, design.targets, values, options)
-        result["task_s"] = time.perf_counter() - start
-        run = run_study(scenario, design, options, out=out, chunk=CHUNK, echo=lines.append)
-        tasks = run.computed - 1
+        from dask.diagnostics import Profiler
+
+        with Profiler() as profiler:  # every task's start and end, on the synchronous scheduler
+            run = run_study(scenario, design, options, out=out, chunk=CHUNK, echo=lines.append)
+        spans = [r.end_time - r.start_time for r in profiler.results]
+        tasks = len(spans)
         phase = _phase_seconds(run.seconds, lines)
-        result["overhead_per_task_s"] = phase / tasks - result["task_s"]
+        result["task_s"] = sum(spans) / tasks
+        # Everything of the run but the tasks: the store's region writes, the tasks' inputs.
+        result["overhead_per_task_s"] = (phase - sum(spans)) / tasks
         result["workers"] = 1
     else:
         from distributed import Client, LocalCluster, get_task_stream

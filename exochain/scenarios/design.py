@@ -25,6 +25,7 @@ import numpy as np
 
 from exochain.errors import ScenarioError
 from exochain.limits import check_memory
+from exochain.scenarios.members import MODEL
 from exochain.scenarios.scenario import Scenario
 from exochain.scenarios.sweep import Axis, check_targets, check_values, resolve
 
@@ -127,6 +128,13 @@ class Design:
     def size(self) -> int:
         """Number of members."""
         return math.prod(self.shape)
+
+    @property
+    def shares_models(self) -> bool:
+        """Whether members share models (False: a sampled design over model parameters)."""
+        return self.samples is None or all(
+            kind != MODEL for targets in self.targets for kind, _ in targets
+        )
 
     def stem(self, scenario: Scenario) -> str:
         """File stem, e.g. ``fig3-sweep-c_x-k0`` or ``fig3-lhs1000-m1-k0``."""

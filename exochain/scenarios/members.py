@@ -27,6 +27,7 @@ from exochain.forces import Relay, Spring, ViscousDamping
 from exochain.models.loading import load_model
 from exochain.scenarios.scenario import FORCE_KINDS, Scenario
 from exochain.simulation import INTEGRATORS, SimulationOptions, simulate_batch
+from exochain.simulation.integrators import SemiImplicitEuler
 
 MODES = (*(m.value for m in SyncMode), "diverged", "unclassified")
 TARGETS = ("q0", "v0", *FORCE_KINDS)
@@ -58,12 +59,17 @@ class RunOptions:
         integrator: An integrator of `exochain.simulate_batch` (`exochain.INTEGRATORS`).
         threads: Worker threads of `simulate_batch`. One is the default: Pinocchio's parallel
             ABA gains little on two cores and slows down many-fold when they are shared.
+        compiled: Let ``semi-implicit`` run its compiled path (C generated per model and
+            compiled once per machine). Off for designs where nearly every member has a model
+            of its own (sampled model parameters): the fused NumPy path then runs, as a
+            compilation (about a second) would cost more than the run.
     """
 
     t_end: float
     dt: float = 2e-3
     integrator: str = "semi-implicit"
     threads: int = 1
+    compiled: bool = True
 
     def __post_init__(self) -> None:
         if self.integrator not in INTEGRATORS:
@@ -119,6 +125,9 @@ def evaluate(
     out |= {name: np.full(size, math.nan) for name in MEASURES}
     t_end = options.t_end
     window = scenario.window if scenario.window and scenario.window[1] <= t_end else None
+    stepper: str | SemiImplicitEuler = options.integrator
+    if not options.compiled and stepper == SemiImplicitEuler.name:
+        stepper = SemiImplicitEuler(compiled=False)
     models, inverse = np.unique(arrays[MODEL], axis=0, return_inverse=True)
     for u, row in enumerate(models):
         members = np.flatnonzero(inverse.ravel() == u)
@@ -134,7 +143,7 @@ def evaluate(
             ],
             t_end=t_end,
             dt=options.dt,
-            integrator=options.integrator,
+            integrator=stepper,
             model_forces=False,
             record_every=options.record_every,
             on_divergence="nan",

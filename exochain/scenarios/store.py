@@ -10,8 +10,9 @@ give the scenario, its parameters, the run options, the design and exochain's ve
 
 The store is created whole (its metadata and coordinates written into a temporary folder,
 then renamed into place), its zarr chunks are the design's blocks, and `SweepStore.write`
-writes a block's variables as one region, then its ``done`` region: a block counts as done only
-once its values are on disk, so a run killed at any point resumes with the blocks not done.
+writes a block's region of every variable, then its ``done`` region: a block counts as done
+only once its values are on disk, so a run killed at any point resumes with the blocks not
+done (a zarr chunk is one block's: no write touches another block's values).
 A store is never rewritten by another design: a different fingerprint is refused.
 """
 
@@ -116,6 +117,7 @@ class SweepStore:
         self.design = design
         self.chunks = chunks
         self.blocks: list[Block] = design.blocks(chunks)
+        self._arrays: dict[str, Any] = {}
 
     def missing(self) -> list[int]:
         """Indices into `blocks` of the blocks not yet done."""
@@ -125,18 +127,27 @@ class SweepStore:
         return [i for i, block in enumerate(self.blocks) if not done[block].all()]
 
     def write(self, index: int, results: Mapping[str, np.ndarray]) -> None:
-        """Write block ``index``'s results (flat arrays, C order), then mark it done."""
-        import xarray as xr
+        """Write block ``index``'s results (flat arrays, C order), then mark it done.
+
+        Each variable's region is set through zarr directly (the arrays xarray created, opened
+        once): a few milliseconds a block, where a `Dataset.to_zarr` region write costs a
+        hundred (it re-reads the metadata), which would make the client the bottleneck of a
+        large cluster.
+        """
+        import zarr
 
         block = self.blocks[index]
         shape = tuple(s.stop - s.start for s in block)
-        dims = self.design.dims
-        region = dict(zip(dims, block, strict=True))
-        data = xr.Dataset({k: (dims, np.asarray(results[k]).reshape(shape)) for k in VARIABLES})
-        done = xr.Dataset({"done": (dims, np.ones(shape, dtype=bool))})
         try:
-            data.to_zarr(self.path, region=region, mode="r+", zarr_format=3, consolidated=False)
-            done.to_zarr(self.path, region=region, mode="r+", zarr_format=3, consolidated=False)
+            if not self._arrays:
+                group = zarr.open_group(str(self.path), mode="r+")
+                for name in (*VARIABLES, "done"):
+                    array = group[name]
+                    assert isinstance(array, zarr.Array)
+                    self._arrays[name] = array
+            for name in VARIABLES:
+                self._arrays[name][block] = np.asarray(results[name]).reshape(shape)
+            self._arrays["done"][block] = np.ones(shape, dtype=bool)
         except OSError as exc:
             raise OutputError(f"cannot write into {str(self.path)!r}: {exc.strerror}") from None
 

@@ -13,6 +13,7 @@ call computes only the chunks not yet done.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 import time
@@ -171,6 +172,8 @@ def run_study(
     if isinstance(chunk, bool) or not isinstance(chunk, int) or chunk < 1:
         raise ScenarioError(f"--chunk {chunk!r}: accepted: an integer >= 1 (members per task)")
     processes = check_scheduler(scheduler)
+    if not design.shares_models:
+        options = dataclasses.replace(options, compiled=False)
     plan = estimate(
         scenario, design, options, chunks=design.chunk_shape(chunk), processes=processes
     )

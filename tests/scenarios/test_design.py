@@ -68,6 +68,11 @@ def test_latin_hypercube_hits_every_stratum_once(fig3: Scenario) -> None:
     other = sampled(ranges, sampler="lhs", n=50, seed=8).samples
     assert other is not None and not np.array_equal(samples, other)
     assert design.stem(fig3) == "fig3-lhs50-m1-k0"
+    # Every member its own mass: no model is shared, the compiled path is not worth it.
+    assert not design.shares_models
+    k0_only = sampled([parse_range(fig3, "k0=1:2")], sampler="lhs", n=4, seed=0)
+    assert k0_only.shares_models
+    assert grid([parse_axis(fig3, "m1=1,2")]).shares_models
 
 
 def test_random_samples_are_seeded_and_inside(fig3: Scenario) -> None:
