@@ -126,13 +126,22 @@ class Distributed:
             index_of[future.key] = item[0]
             return future
 
+        from distributed.scheduler import KilledWorker
+
         first = [f for f in (submit() for _ in range(2 * self.workers)) if f is not None]
         completed = as_completed(first, with_results=True)
-        for future, result in completed:
-            yield index_of.pop(future.key), result
-            following = submit()
-            if following is not None:
-                completed.add(following)
+        try:
+            for future, result in completed:
+                yield index_of.pop(future.key), result
+                following = submit()
+                if following is not None:
+                    completed.add(following)
+        except (KilledWorker, OSError) as exc:  # a task's workers kept dying; the link broke
+            reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            raise ScenarioError(
+                f"the Dask cluster {self.label} failed ({type(exc).__name__}: {reason}); the "
+                "chunks done are in the store: the same command resumes"
+            ) from None
 
     def close(self) -> None:
         """Close the client, and the cluster if this executor started it."""
