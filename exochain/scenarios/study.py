@@ -105,7 +105,7 @@ def estimate(
     client_bytes = design.size * (BYTES_PER_MEMBER + 8.0 * len(design.names) + files)
     check_memory(
         client_bytes,
-        what=f"a study of {design.size:,} members",
+        what=f"a sweep of {design.size:,} members",
         remedy="fewer members (a coarser grid, a smaller N), or several studies",
     )
     n_chunks = math.prod(math.ceil(n / c) for n, c in zip(design.shape, chunks, strict=True))

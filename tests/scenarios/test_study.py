@@ -147,7 +147,7 @@ def test_work_over_the_memory_limit_is_refused_before_any_store(
     assert "\n" not in str(info.value)
     assert not list(tmp_path.iterdir())
     big = sampled([parse_range(fig3, "k0=1:2")], sampler="random", n=20_000, seed=0)
-    with pytest.raises(LimitError, match="a study of 20,000 members"):
+    with pytest.raises(LimitError, match="a sweep of 20,000 members"):
         quiet(fig3, big, RunOptions(t_end=1.0), tmp_path, chunk=1)
 
 
