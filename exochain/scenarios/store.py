@@ -18,9 +18,12 @@ A store is never rewritten by another design: a different fingerprint is refused
 
 from __future__ import annotations
 
+import contextlib
 import json
 import shutil
-from collections.abc import Mapping
+import signal
+import threading
+from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -132,12 +135,19 @@ class SweepStore:
         Each variable's region is set through zarr directly (the arrays xarray created, opened
         once): a few milliseconds a block, where a `Dataset.to_zarr` region write costs a
         hundred (it re-reads the metadata), which would make the client the bottleneck of a
-        large cluster.
+        large cluster. A Ctrl-C during the write takes effect once it is done (zarr writes on
+        its own event loop thread; an interrupt in between would leave its tasks pending).
         """
-        import zarr
-
         block = self.blocks[index]
         shape = tuple(s.stop - s.start for s in block)
+        with _whole_write():
+            self._write(block, shape, results)
+
+    def _write(
+        self, block: Block, shape: tuple[int, ...], results: Mapping[str, np.ndarray]
+    ) -> None:
+        import zarr
+
         try:
             if not self._arrays:
                 group = zarr.open_group(str(self.path), mode="r+")
@@ -150,6 +160,22 @@ class SweepStore:
             self._arrays["done"][block] = np.ones(shape, dtype=bool)
         except OSError as exc:
             raise OutputError(f"cannot write into {str(self.path)!r}: {exc.strerror}") from None
+
+
+@contextlib.contextmanager
+def _whole_write() -> Iterator[None]:
+    """Hold a SIGINT until the block is written, then raise it (main thread only)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: caught.append(signum))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if caught:
+        raise KeyboardInterrupt
 
 
 def store_path(out: str | Path, name: str) -> Path:

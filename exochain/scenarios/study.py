@@ -229,12 +229,10 @@ def _compute(
     if not missing:
         return
     total = sum(members(i) for i in missing)
-    written = 0
     try:
         start = time.perf_counter()
         store.write(missing[0], run_chunk(task(missing[0])))
         seconds = time.perf_counter() - start
-        written = 1
         runs = members(missing[0])
         rate = runs / max(seconds, 1e-9)
         left = (total - runs) / (rate * executor.workers)
@@ -254,10 +252,9 @@ def _compute(
         with bar:
             for index, result in executor.run((i, task(i)) for i in missing[1:]):
                 store.write(index, result)
-                written += 1
                 bar.update(members(index))
     except KeyboardInterrupt:
-        done = len(store.blocks) - len(missing) + written
+        done = len(store.blocks) - len(store.missing())
         print(
             f"exochain: {done} of {len(store.blocks)} chunks are in {store.path}; the same "
             "command resumes",

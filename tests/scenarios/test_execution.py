@@ -160,36 +160,47 @@ def test_a_worker_killed_mid_sweep_loses_nothing(
 
 
 def test_an_interrupted_sweep_resumes_with_the_missing_chunks_only(
-    reference: Path, tmp_path: Path
+    fig3: Scenario, tmp_path: Path
 ) -> None:
     import zarr
 
+    # 40 chunks of one member: SIGINT once three are in the store, while many are left.
+    axes = (*AXES[:2], "phi1=0.1:0.2:10")
     argv = [*_python("exochain", "sweep", "fig3"), "--t-end", str(T_END), "--chunk", "1"]
-    argv += ["--x", AXES[0], "--y", AXES[1], "--axis", AXES[2], "--out", str(tmp_path)]
+    argv += ["--x", axes[0], "--y", axes[1], "--axis", axes[2], "--out", str(tmp_path / "cut")]
     env = dict(os.environ, PYTHONPATH=str(ROOT))
     process = subprocess.Popen(argv, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    done_path = tmp_path / "fig3-sweep-k0-E1_E2-phi1.zarr" / "done"
+    store = tmp_path / "cut" / "fig3-sweep-k0-E1_E2-phi1.zarr"
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline and process.poll() is None:
         with contextlib.suppress(Exception):
-            if np.asarray(zarr.open_array(str(done_path), mode="r")[...]).sum() >= 3:
+            if np.asarray(zarr.open_array(str(store / "done"), mode="r")[...]).sum() >= 3:
                 break
-        time.sleep(0.02)
+        time.sleep(0.01)
     process.send_signal(signal.SIGINT)
     _, err = process.communicate(timeout=120)
     text = err.decode()
     assert process.returncode == 130, text
-    assert "Traceback" not in text and text.rstrip().endswith("exochain: interrupted")
-    saved = int(np.asarray(zarr.open_array(str(done_path), mode="r")[...]).sum())
-    assert 3 <= saved < 12
-    assert f"exochain: {saved} of 12 chunks are in {done_path.parent}; the same command" in text
+    assert "Traceback" not in text and text.rstrip().endswith("exochain: interrupted"), text
+    saved = int(np.asarray(zarr.open_array(str(store / "done"), mode="r")[...]).sum())
+    assert 3 <= saved < 40
+    assert f"exochain: {saved} of 40 chunks are in {store}; the same command" in text
 
     again = subprocess.run(argv, env=env, capture_output=True, text=True, timeout=600)
     assert again.returncode == 0, again.stderr
-    plan = re.search(r"(\d+) of 12 chunks done, computing (\d+)", again.stderr)
-    assert plan is not None and (int(plan[1]), int(plan[2])) == (saved, 12 - saved)
-    assert f"({12 - saved} of 12 chunks computed now)" in again.stdout
-    assert_identical(reference, done_path.parent)
+    plan = re.search(r"(\d+) of 40 chunks done, computing (\d+)", again.stderr)
+    assert plan is not None and (int(plan[1]), int(plan[2])) == (saved, 40 - saved)
+    assert f"({40 - saved} of 40 chunks computed now)" in again.stdout
+    whole = run_study(
+        fig3,
+        grid([parse_axis(fig3, spec) for spec in axes]),
+        RunOptions(t_end=T_END),
+        out=tmp_path / "whole",
+        chunk=1,
+        progress=False,
+        echo=lambda line: None,
+    )
+    assert_identical(whole.path, store)
 
 
 def test_an_unreachable_scheduler_is_one_line() -> None:
