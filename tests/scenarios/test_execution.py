@@ -81,7 +81,10 @@ def cluster(tmp_path: Path) -> Iterator[Cluster]:
         for process in reversed(processes):
             process.terminate()
         for process in processes:
-            with contextlib.suppress(subprocess.TimeoutExpired):
+            try:
+                process.wait(timeout=30)
+            except subprocess.TimeoutExpired:  # a worker still waiting for its scheduler
+                process.kill()
                 process.wait(timeout=30)
 
 
