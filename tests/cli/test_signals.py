@@ -51,8 +51,6 @@ def test_ctrl_c_during_the_work_is_one_line(seed: int, tmp_path: Path) -> None:
     delay = random.Random(seed).uniform(0.0, 1.0)
     process = _exochain(
         "reproduce",
-        "--only",
-        "fig2",
         "--no-html",
         "--out",
         str(tmp_path / "out"),
@@ -66,7 +64,7 @@ def test_ctrl_c_during_the_work_is_one_line(seed: int, tmp_path: Path) -> None:
     _, rest = process.communicate(timeout=120)
     err = first + rest
     assert "Traceback" not in err, f"delay {delay:.2f} s:\n{err}"
-    # It is never lost: the run (2.6 s on a quiet machine) takes longer than the latest signal.
+    # It is never lost: the whole reproduction (10 figures) takes longer than the latest signal.
     assert process.returncode == 130, (delay, process.returncode, err)
     assert err.strip().splitlines()[-1] == "exochain: interrupted"
     leftovers = [p.name for p in (tmp_path / "out").glob("*") if ".part" in p.name]
