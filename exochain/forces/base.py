@@ -163,6 +163,29 @@ class Force(abc.ABC):
         """Whether the whole force is `conservative`: it stores all the work it does."""
         return False
 
+    def state_size(self) -> int:
+        """Return the number of internal states per batch member (0: a memoryless force).
+
+        A stateful force (a controller, `exochain.control.Controller`) is integrated with the
+        chain: the simulation carries its states beside ``q, v`` (the augmented state) and
+        calls `evaluate` instead of the force itself.
+        """
+        return 0
+
+    def state_names(self) -> tuple[str, ...]:
+        """Return a name for each internal state (`Trajectory.state`'s columns)."""
+        return tuple(f"z{k}" for k in range(self.state_size()))
+
+    def initial_state(self) -> np.ndarray:
+        """Return the internal states (B, `state_size`) at the start of a run."""
+        return np.zeros((0, 0))
+
+    def evaluate(
+        self, t: float, q: np.ndarray, v: np.ndarray, z: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Return the force (B, n) and the rate of the internal states (B, m) at states ``z``."""
+        return self(t, q, v), np.zeros_like(z)
+
     def damping_matrix(self) -> np.ndarray | None:
         """Return ``D`` (B, n, n) if the force is ``-D v`` with constant ``D``, else None."""
         return None

@@ -19,7 +19,7 @@ from exochain.errors import ParameterError
 from exochain.forces import Force
 from exochain.limits import check_memory
 from exochain.simulation.guard import Guard
-from exochain.simulation.integrators import Integrator, Records, Run, integrator_for
+from exochain.simulation.integrators import REGISTRY, Integrator, Records, Run, integrator_for
 from exochain.simulation.options import SimulationOptions
 from exochain.simulation.system import System, parallel_aba, single_aba
 from exochain.simulation.trajectory import Trajectory
@@ -97,6 +97,8 @@ def trajectory_from(
         kinetic=pick(kinetic),
         potential=pick(potential),
         work=pick(records.work),
+        state=pick(records.state),
+        force_work=pick(records.force_work),
         joint_names=chain.joint_names,
         paper_names=chain.paper.names if chain.is_planar else (),
         meta=meta,
@@ -117,10 +119,13 @@ def _paper(chain: Chain, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray | Non
     return chain.to_paper(chain.angles(q)), chain.to_paper(v)
 
 
-def _check_memory(options: SimulationOptions, *, batch: int, nq: int, nv: int) -> None:
+def _check_memory(
+    options: SimulationOptions, *, batch: int, nq: int, nv: int, extra: int = 0
+) -> None:
     """Refuse a run whose records cannot fit, before they are allocated."""
-    # q, v, tau and the paper q, v; kinetic, potential and work: 8 bytes each.
-    per_record = 8 * batch * (nq + 4 * nv + 3)
+    # q, v, tau and the paper q, v; kinetic, potential and work; ``extra`` per record (the
+    # augmented state, the work of each force): 8 bytes each.
+    per_record = 8 * batch * (nq + 4 * nv + 3 + extra)
     check_memory(
         float(options.records) * per_record,
         what=f"a run of {options.records:,} records x {batch} member(s)",
@@ -148,11 +153,25 @@ def run(
             f"integrator {integrator.name!r} needs a vector-space configuration (nq == nv); "
             f"{chain.name} has nq={chain.nq}, nv={chain.nv}: use 'semi-implicit'"
         )
+    if system.state_size and not integrator.integrates_state:
+        raise ParameterError(
+            f"integrator {integrator.name!r} does not integrate the state of controllers "
+            "(stateful forces); accepted: "
+            + ", ".join(n for n, cls in REGISTRY.items() if cls.integrates_state)
+        )
     guard = Guard(chain, options.dt, options.on_divergence)
     guard.check_inside(q)
-    _check_memory(options, batch=q.shape[0], nq=chain.nq, nv=chain.nv)
+    force_work = integrator.force_work
+    extra = system.state_size + (len(system.forces) if force_work else 0)
+    _check_memory(options, batch=q.shape[0], nq=chain.nq, nv=chain.nv, extra=extra)
     records = Records.allocate(
-        options, batch=q.shape[0], nq=chain.nq, nv=chain.nv, work=integrator.integrates_work
+        options,
+        batch=q.shape[0],
+        nq=chain.nq,
+        nv=chain.nv,
+        work=integrator.integrates_work,
+        states=system.state_size,
+        forces=len(system.forces) if force_work else 0,
     )
     path = integrator.run(Run(system, options, guard, records), q, v)
     info = {
@@ -160,6 +179,7 @@ def run(
         "source": chain.source,
         "params": dict(chain.params),
         "forces": [repr(f) for f in system.forces],
+        **({"state_names": system.state_names()} if system.state_size else {}),
         "integrator": integrator.name,
         "path": path,
         "dt": options.dt,

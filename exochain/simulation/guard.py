@@ -51,6 +51,23 @@ class Guard:
             raise SimulationDiverged(self.message(t, q[b], v[b]))
         return bad
 
+    def check_state(self, t: float, z: np.ndarray) -> np.ndarray | None:
+        """Return the mask of members whose augmented state z (B, m) is non-finite, or None.
+
+        Raises `SimulationDiverged` in ``"raise"`` mode (a controller's state blew up).
+        """
+        bad = ~np.isfinite(z).all(axis=1)
+        if not bad.any():
+            return None
+        if self.raise_:
+            b = int(np.flatnonzero(bad)[0])
+            k = int(np.flatnonzero(~np.isfinite(z[b]))[0])
+            raise SimulationDiverged(
+                f"simulation diverged at t={t:.6g} s: controller state {k} is not finite; "
+                f"try a smaller dt (now {self.dt:g} s) or smaller controller gains"
+            )
+        return np.asarray(bad)
+
     def check_inside(self, q: np.ndarray) -> None:
         """Raise `ParameterError` if an initial state q (B, nq) is outside the joint limits."""
         outside = self.outside(q)

@@ -114,6 +114,15 @@ class System:
         self.dampers = frozenset(
             i for i, force in enumerate(self.forces) if force.damping_matrix() is not None
         )
+        # The internal states of stateful forces (controllers), side by side: force index ->
+        # its columns of the augmented state ``z`` (B, state_size).
+        self.state_slices: dict[int, slice] = {}
+        for index, force in enumerate(self.forces):
+            size = force.state_size()
+            if size:
+                start = sum(s.stop - s.start for s in self.state_slices.values())
+                self.state_slices[index] = slice(start, start + size)
+        self.state_size = sum(s.stop - s.start for s in self.state_slices.values())
 
     def _hard_relays(self) -> list[HardRelay]:
         hard = []
@@ -145,6 +154,17 @@ class System:
             joint += paper @ self.T  # Q = T^T Q_paper, row-wise
         return joint
 
+    def initial_state(self) -> np.ndarray:
+        """Return the augmented state ``z`` (B, `state_size`) of the stateful forces at the start."""
+        parts = [self.forces[i].initial_state() for i in self.state_slices]
+        if not parts:
+            return np.zeros((0, 0))
+        return np.concatenate(parts, axis=1)
+
+    def state_names(self) -> list[str]:
+        """Return the names of the augmented state's columns, ``"force index: name"``."""
+        return [f"{i}:{name}" for i in self.state_slices for name in self.forces[i].state_names()]
+
     def generalized_force(
         self,
         t: float,
@@ -153,6 +173,7 @@ class System:
         *,
         implicit_damping: bool = False,
         relay_signs: list[np.ndarray] | None = None,
+        state: np.ndarray | None = None,
     ) -> np.ndarray:
         """Return the joint-space force (B, n) of every term.
 
@@ -163,11 +184,36 @@ class System:
             implicit_damping: Leave the linear dampers out (the integrator takes them).
             relay_signs: The switch values of the hard relays, in `hard_relays` order, instead
                 of ``sign(v)`` (zero velocities resolved, or held fixed between relay switches).
+            state: The augmented state ``z`` (B, `state_size`) of the stateful forces (default:
+                their `initial_state`).
+        """
+        return self.evaluate(
+            t, q, v, implicit_damping=implicit_damping, relay_signs=relay_signs, state=state
+        )[0]
+
+    def evaluate(
+        self,
+        t: float,
+        q: np.ndarray,
+        v: np.ndarray,
+        *,
+        implicit_damping: bool = False,
+        relay_signs: list[np.ndarray] | None = None,
+        state: np.ndarray | None = None,
+        terms: list[np.ndarray] | None = None,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Return the joint-space force (B, n) and the rate of the augmented state (B, m).
+
+        Arguments as in `generalized_force`; ``terms``, if given, receives each force's own
+        joint-space value (B, n), in `forces` order (zeros for a left-out damper).
         """
         q = self.chain.angles(q)
         tau = np.zeros_like(v)
         paper_tau = np.zeros_like(v)
         p, pv = (self.to_paper(q), self.to_paper(v)) if self.T is not None else (q, v)
+        if state is None and self.state_size:
+            state = self.initial_state()
+        rates = np.zeros((v.shape[0], self.state_size))
         fixed = {}
         if relay_signs is not None:
             fixed = {
@@ -175,14 +221,25 @@ class System:
             }
         for index, force in enumerate(self.forces):
             if implicit_damping and index in self.dampers:
+                if terms is not None:
+                    terms.append(np.zeros_like(v))
                 continue
             own_q, own_v = (q, v) if force.coords == "joint" else (p, pv)
-            value = fixed[index] if index in fixed else force(t, own_q, own_v)
+            columns = self.state_slices.get(index)
+            if index in fixed:
+                value = fixed[index]
+            elif columns is not None:
+                assert state is not None
+                value, rates[:, columns] = force.evaluate(t, own_q, own_v, state[:, columns])
+            else:
+                value = force(t, own_q, own_v)
+            if terms is not None:
+                terms.append(value if force.coords == "joint" else value @ self.T)
             if force.coords == "joint":
                 tau += value
             else:
                 paper_tau += value
-        return self._to_joint(tau, paper_tau)
+        return self._to_joint(tau, paper_tau), rates
 
     def resolved_signs(
         self, v: np.ndarray, a: np.ndarray, *, always: bool = False
@@ -209,24 +266,50 @@ class System:
         *,
         implicit_damping: bool = False,
         relay_signs: list[np.ndarray] | None = None,
+        state: np.ndarray | None = None,
     ) -> tuple[np.ndarray, np.ndarray]:
         """Return the accelerations and the generalized forces, each (B, n).
 
         A relay coordinate at exactly zero velocity pushes in the direction of the
         acceleration the rest of the system gives it (see `exochain.forces.Relay`).
         """
-        tau = self.generalized_force(
-            t, q, v, implicit_damping=implicit_damping, relay_signs=relay_signs
+        a, tau, _ = self.derivatives(
+            t, q, v, implicit_damping=implicit_damping, relay_signs=relay_signs, state=state
+        )
+        return a, tau
+
+    def derivatives(
+        self,
+        t: float,
+        q: np.ndarray,
+        v: np.ndarray,
+        *,
+        implicit_damping: bool = False,
+        relay_signs: list[np.ndarray] | None = None,
+        state: np.ndarray | None = None,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Return the accelerations, the generalized forces (B, n) and the state rates (B, m)."""
+        tau, rates = self.evaluate(
+            t, q, v, implicit_damping=implicit_damping, relay_signs=relay_signs, state=state
         )
         a = self.aba(q, v, tau)
         if relay_signs is None and self.hard_relays:
             resolved = self.resolved_signs(v, a)
             if resolved is not None:
-                tau = self.generalized_force(
-                    t, q, v, implicit_damping=implicit_damping, relay_signs=resolved
+                tau, rates = self.evaluate(
+                    t, q, v, implicit_damping=implicit_damping, relay_signs=resolved, state=state
                 )
                 a = self.aba(q, v, tau)
-        return a, tau
+        return a, tau, rates
+
+    def conservative_terms(self, q: np.ndarray) -> list[np.ndarray]:
+        """Return each force's joint-space `Force.conservative` part (B, n), in `forces` order."""
+        q = self.chain.angles(q)
+        return [
+            force.conservative(q) if force.coords == "joint"
+            else force.conservative(self.to_paper(q)) @ self.T
+            for force in self.forces
+        ]
 
     def conservative_force(self, q: np.ndarray) -> np.ndarray:
         """Return the joint-space force (B, n) of the stored energies (springs, strap springs).

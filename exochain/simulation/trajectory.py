@@ -49,6 +49,11 @@ class Trajectory:
             (`Force.potential`: springs, strap springs, user springs), J, or None.
         work: (..., n_t) work done by the non-conservative forces since ``t[0]``, J
             (integrated with the state by the ``reference`` integrator; None otherwise).
+        state: (..., n_t, m) the augmented state of the run's stateful forces (controllers:
+            their learned phases, frequencies, filters and work meters; ``meta["state_names"]``
+            names the columns), or None (no stateful force).
+        force_work: (..., n_t, F) the work of each force since ``t[0]``, J, in
+            ``meta["forces"]`` order (``ReferenceIntegrator(force_work=True)``), or None.
         joint_names: Joint coordinate names.
         paper_names: Paper coordinate names (empty for a non-planar chain).
         meta: Plain data describing the run (chain, integrator, dt, ...), JSON-serializable.
@@ -63,6 +68,8 @@ class Trajectory:
     kinetic: np.ndarray | None = None
     potential: np.ndarray | None = None
     work: np.ndarray | None = None
+    state: np.ndarray | None = None
+    force_work: np.ndarray | None = None
     joint_names: tuple[str, ...] = ()
     paper_names: tuple[str, ...] = ()
     meta: dict[str, object] = field(default_factory=dict)

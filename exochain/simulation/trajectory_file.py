@@ -37,7 +37,10 @@ from exochain.models.loading import build_chain
 
 FORMAT = "exochain trajectory"
 VERSION = 2  # 1: the header had no format, version and chain, the file no urdf
-ARRAYS = ("t", "q", "v", "tau", "q_paper", "v_paper", "kinetic", "potential", "work")
+ARRAYS = (
+    *("t", "q", "v", "tau", "q_paper", "v_paper", "kinetic", "potential", "work"),
+    *("state", "force_work"),
+)
 TEXTS = ("header", "urdf")
 MAX_BYTES = 1 << 31  # of all arrays of a file, uncompressed: 2 GiB
 MAX_TEXT = 1 << 26  # of one string: 64 MiB
@@ -274,6 +277,8 @@ def _check_arrays(path: Path, arrays: dict[str, np.ndarray], fields: Fields) -> 
     for key, array in arrays.items():
         if key in shapes and array.shape != shapes[key]:
             raise _error(path, f"{key!r} has shape {array.shape}; accepted: {shapes[key]}")
+        if key in ("state", "force_work") and array.shape[:-1] != q.shape[:-1]:
+            raise _error(path, f"{key!r} has shape {array.shape}; accepted: {q.shape[:-1]} + (m,)")
     if ("q_paper" in arrays) != ("v_paper" in arrays):
         raise _error(path, "it has one of 'q_paper' and 'v_paper'; accepted: both or neither")
     if "q_paper" in arrays and len(fields.paper_names) != v.shape[-1]:

@@ -19,9 +19,10 @@ from exochain.simulation.guard import Guard
 from exochain.simulation.options import SimulationOptions
 from exochain.simulation.system import System
 
-# (system, t, q, v, dt) -> (q_next, v_next, tau_at_q_v)
-Step = Callable[
-    [System, float, np.ndarray, np.ndarray, float], tuple[np.ndarray, np.ndarray, np.ndarray]
+# (system, t, q, v, z, dt) -> (q_next, v_next, z_next, tau_at_q_v); z the augmented state.
+StateStep = Callable[
+    [System, float, np.ndarray, np.ndarray, np.ndarray, float],
+    tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray],
 ]
 
 
@@ -39,6 +40,10 @@ class Records:
         q_paper: (B, n_t, nv) paper coordinates, where the path records them (the compiled
             path), else None (`Trajectory` maps ``q``).
         v_paper: (B, n_t, nv) paper velocities, likewise.
+        state: (B, n_t, m) the augmented state of the stateful forces (controllers), or None
+            (the system has none).
+        force_work: (B, n_t, F) the work of each force since ``t[0]``, J, or None (not
+            integrated per force).
     """
 
     t: np.ndarray
@@ -49,12 +54,25 @@ class Records:
     diverged_from: np.ndarray
     q_paper: np.ndarray | None = None
     v_paper: np.ndarray | None = None
+    state: np.ndarray | None = None
+    force_work: np.ndarray | None = None
 
     @classmethod
     def allocate(
-        cls, options: SimulationOptions, *, batch: int, nq: int, nv: int, work: bool
+        cls,
+        options: SimulationOptions,
+        *,
+        batch: int,
+        nq: int,
+        nv: int,
+        work: bool,
+        states: int = 0,
+        forces: int = 0,
     ) -> Records:
-        """Return uninitialised records for ``batch`` members."""
+        """Return uninitialised records for ``batch`` members, ``states`` augmented states.
+
+        ``forces`` > 0 (with ``work``) records the work of each of that many forces too.
+        """
         records = options.records
         return cls(
             t=np.arange(records) * (options.record_every * options.dt),
@@ -63,6 +81,8 @@ class Records:
             tau=np.empty((batch, records, nv)),
             work=np.empty((batch, records)) if work else None,
             diverged_from=np.full(batch, records),
+            state=np.empty((batch, records, states)) if states else None,
+            force_work=np.empty((batch, records, forces)) if work and forces else None,
         )
 
     def mark_diverged(self) -> np.ndarray:
@@ -71,7 +91,7 @@ class Records:
         for member in np.flatnonzero(dead):
             start = int(self.diverged_from[member])
             self.q[member, start:] = self.v[member, start:] = self.tau[member, start:] = np.nan
-            for array in (self.work, self.q_paper, self.v_paper):
+            for array in (self.work, self.q_paper, self.v_paper, self.state, self.force_work):
                 if array is not None:
                     array[member, start:] = np.nan
         return dead
@@ -102,13 +122,18 @@ class Integrator(abc.ABC):
         order: The order of convergence of the state (for a smooth right-hand side).
         locates_events: Whether relay switches are located exactly (no step across a switch).
         integrates_work: Whether the work of the non-conservative forces is integrated too.
+        integrates_state: Whether the augmented state of stateful forces (controllers) is
+            integrated with the chain; a system with such forces needs it.
         vector_space_only: Whether the configuration must be a vector space (``nq == nv``).
+        force_work: Whether the work of each force is recorded too (`Records.force_work`).
     """
 
     name: ClassVar[str]
     order: ClassVar[int]
     locates_events: ClassVar[bool] = False
     integrates_work: ClassVar[bool] = False
+    integrates_state: ClassVar[bool] = False
+    force_work: bool = False
     vector_space_only: ClassVar[bool] = False
 
     @abc.abstractmethod
@@ -136,39 +161,67 @@ class FixedStep(Integrator):
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Advance (B, n) states by ``dt``; return q, v after it and the force before it."""
 
+    def step_state(
+        self, system: System, t: float, q: np.ndarray, v: np.ndarray, z: np.ndarray, dt: float
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Advance (B, n) states and the augmented state z (B, m) by ``dt``: q, v, z, force.
+
+        The integrators with `integrates_state` integrate z with the chain; this default is
+        `step` for a system without stateful forces (z of width 0 rides along).
+        """
+        q_next, v_next, tau = self.step(system, t, q, v, dt)
+        return q_next, v_next, z, tau
+
     def run(self, run: Run, q: np.ndarray, v: np.ndarray) -> str:
         """Step the run (`steps`), then record the final state when it falls on a record."""
-        q, v, path = self.steps(run, q, v)
+        system = run.system
+        if system.state_size:
+            q, v, z = general_loop(self.step_state, run, q, v, system.initial_state())
+            path = "general"
+        else:
+            q, v, path = self.steps(run, q, v)
+            z = None
         options, records = run.options, run.records
         if options.steps % options.record_every == 0:
             records.q[:, -1], records.v[:, -1] = q, v
-            records.tau[:, -1] = run.system.accelerations(options.steps * options.dt, q, v)[1]
+            t_end = options.steps * options.dt
+            records.tau[:, -1] = system.accelerations(t_end, q, v, state=z)[1]
+            if records.state is not None:
+                records.state[:, -1] = z
         return path
 
     def steps(self, run: Run, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, str]:
         """Run every step; return the final q, v and the path (``"general"``)."""
-        return (*general_loop(self.step, run, q, v), "general")
+        q, v, _ = general_loop(self.step_state, run, q, v, np.zeros((q.shape[0], 0)))
+        return q, v, "general"
 
 
 def general_loop(
-    step: Step, run: Run, q: np.ndarray, v: np.ndarray
-) -> tuple[np.ndarray, np.ndarray]:
-    """The general step loop: any forces, any fixed-step ``step``; returns the final q, v."""
+    step: StateStep, run: Run, q: np.ndarray, v: np.ndarray, z: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The general step loop: any forces, any fixed-step ``step``; returns the final q, v, z.
+
+    ``z`` (B, m) is the augmented state of the stateful forces (width 0 without any).
+    """
     system, options, guard, records = run.system, run.options, run.guard, run.records
     n_records, dt, every = records.t.size, options.dt, options.record_every
     dead_from = records.diverged_from
-    safe_q = np.array(q)
+    safe_q, safe_z = np.array(q), np.array(z)
     for i in range(options.steps):
         t = i * dt
-        q_next, v_next, tau = step(system, t, q, v, dt)
+        q_next, v_next, z_next, tau = step(system, t, q, v, z, dt)
         if i % every == 0:
             r = i // every
             records.q[:, r], records.v[:, r], records.tau[:, r] = q, v, tau
+            if records.state is not None:
+                records.state[:, r] = z
         bad = guard.check(t + dt, q_next, v_next)
+        if bad is None and z.shape[1] and not np.isfinite(z_next).all():
+            bad = guard.check_state(t + dt, z_next)
         if bad is not None:
             new = bad & (dead_from == n_records)
             dead_from[new] = -(-(i + 1) // every)
             # Diverged members of a batch are parked at rest; their records become NaN later.
-            q_next[bad], v_next[bad] = safe_q[bad], 0.0
-        q, v = q_next, v_next
-    return q, v
+            q_next[bad], v_next[bad], z_next[bad] = safe_q[bad], 0.0, safe_z[bad]
+        q, v, z = q_next, v_next, z_next
+    return q, v, z

@@ -18,12 +18,20 @@ class ImplicitDampingEuler(FixedStep):
 
     name = "implicit-damping"
     order = 1
+    integrates_state = True
 
     def step(
         self, system: System, t: float, q: np.ndarray, v: np.ndarray, dt: float
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """One step of (B, n) states."""
-        a0, tau0 = system.accelerations(t, q, v, implicit_damping=True)
+        q_next, v_next, _, tau = self.step_state(system, t, q, v, np.zeros((q.shape[0], 0)), dt)
+        return q_next, v_next, tau
+
+    def step_state(
+        self, system: System, t: float, q: np.ndarray, v: np.ndarray, z: np.ndarray, dt: float
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """One step with the augmented state ``z`` (forward Euler at ``(q, v, z)``)."""
+        a0, tau0, rates = system.derivatives(t, q, v, implicit_damping=True, state=z)
         D = system.damping_matrix()
         model, data = system.chain.model, system.chain.data
         v_next = np.empty_like(v)
@@ -33,4 +41,4 @@ class ImplicitDampingEuler(FixedStep):
             Db = D[b if D.shape[0] > 1 else 0]
             v_next[b] = np.linalg.solve(M + dt * Db, M @ (v[b] + dt * a0[b]))
         tau = tau0 - np.einsum("bij,bj->bi", np.broadcast_to(D, (q.shape[0], *D.shape[1:])), v)
-        return integrate_positions(system, q, dt * v_next), v_next, tau
+        return integrate_positions(system, q, dt * v_next), v_next, z + dt * rates, tau

@@ -3,7 +3,12 @@
 Between switches the right-hand side is smooth (each relay's sign is held fixed), so the
 adaptive eighth-order method keeps its accuracy; a terminal event at each zero of a driven
 coordinate's velocity restarts it with the new sign. The work of the non-conservative forces
-is integrated beside the state, so ``H(t) - H(0) = W(t)`` can be checked to the tolerance.
+is integrated beside the state, so ``H(t) - H(0) = W(t)`` can be checked to the tolerance;
+so is the internal state of stateful forces (controllers: the augmented state) and, with
+``force_work``, the work of each force on its own.
+
+The integrated vector is ``y = (q, v, W, z, W_1 ... W_F)``: n, n, 1, m (`System.state_size`)
+and F (`System.forces`, only with ``force_work``) entries.
 """
 
 from __future__ import annotations
@@ -35,6 +40,7 @@ def _segment_signs(
     """
     n = system.chain.nv
     q, v = y[None, :n], y[None, n : 2 * n]
+    z = y[None, 2 * n + 1 : 2 * n + 1 + system.state_size]
     relays = system.hard_relays
     signs = []
     for k, relay in enumerate(relays):
@@ -54,7 +60,7 @@ def _segment_signs(
     def accelerations(pattern: tuple[float, ...]) -> list[float]:
         for (k, i), s in zip(resting, pattern, strict=True):
             signs[k][0, i] = s
-        a = system.aba(q, v, system.generalized_force(t, q, v, relay_signs=signs))
+        a = system.aba(q, v, system.generalized_force(t, q, v, relay_signs=signs, state=z))
         own = [system.own(r.coords, a) for r in relays]
         return [float(own[k][0, i]) for k, i in resting]
 
@@ -73,16 +79,24 @@ def _segment_signs(
     return signs
 
 
-def _rhs(system: System, signs: list[np.ndarray]) -> Callable[[float, np.ndarray], np.ndarray]:
-    """The smooth right-hand side ``(q', v', W')`` of one segment, the relays' signs fixed."""
-    n = system.chain.nv
+def _rhs(
+    system: System, signs: list[np.ndarray], force_work: bool
+) -> Callable[[float, np.ndarray], np.ndarray]:
+    """The smooth right-hand side ``(q', v', W', z', W_f')`` of one segment, signs fixed."""
+    n, m = system.chain.nv, system.state_size
 
     def rhs(t: float, y: np.ndarray) -> np.ndarray:
         q, v = y[None, :n], y[None, n : 2 * n]
-        tau = system.generalized_force(t, q, v, relay_signs=signs)
+        z = y[None, 2 * n + 1 : 2 * n + 1 + m]
+        terms: list[np.ndarray] | None = [] if force_work else None
+        tau, rates = system.evaluate(t, q, v, relay_signs=signs, state=z, terms=terms)
         a = system.aba(q, v, tau)[0]
         power = float((tau[0] - system.conservative_force(q)[0]) @ v[0])
-        return np.concatenate([v[0], a, [power]])
+        parts = [v[0], a, [power], rates[0]]
+        if terms is not None:
+            stored = system.conservative_terms(q)
+            parts.append([float((f[0] - c[0]) @ v[0]) for f, c in zip(terms, stored, strict=True)])
+        return np.concatenate(parts)
 
     return rhs
 
@@ -152,8 +166,9 @@ def integrate_reference(
     guard: Guard,
     max_evaluations: int,
     out: np.ndarray,
+    force_work: bool = False,
 ) -> str | None:
-    """Integrate one trajectory into ``out`` (n_t, 2 n + 1): q, v and the work at ``times``.
+    """Integrate one trajectory into ``out`` (n_t, len(y)): y (the module docstring) at ``times``.
 
     The run stops where a coordinate reaches its joint limits (the divergence guard of the
     fixed-step loop, located exactly) or after ``max_evaluations`` right-hand sides.
@@ -164,7 +179,8 @@ def integrate_reference(
         reached are then NaN.
     """
     n = q0.size
-    y = np.concatenate([q0, v0, [0.0]])
+    z0 = system.initial_state()[0] if system.state_size else np.zeros(0)
+    y = np.concatenate([q0, v0, [0.0], z0, np.zeros(len(system.forces) if force_work else 0)])
     t = float(times[0])
     out[:] = np.nan
     out[0] = y
@@ -178,7 +194,7 @@ def integrate_reference(
         events, keys = _events(system, signs)
         try:
             solution = solve_ivp(
-                _counted(_rhs(system, signs), budget),
+                _counted(_rhs(system, signs, force_work), budget),
                 (t, float(times[-1])),
                 y,
                 method="DOP853",
@@ -200,7 +216,7 @@ def integrate_reference(
             )
         count = np.asarray(solution.t).size
         if count:
-            out[done : done + count] = np.asarray(solution.y).reshape(2 * n + 1, count).T
+            out[done : done + count] = np.asarray(solution.y).reshape(y.size, count).T
         done += count
         if solution.status != 1:
             break
@@ -228,15 +244,19 @@ class ReferenceIntegrator(Integrator):
     Args:
         max_evaluations: Right-hand sides one member may take (default: 1,000 per record
             plus 100,000), a budget against runs that would not end in reasonable time.
+        force_work: Integrate the work of each force on its own too (``Trajectory.meta``
+            ``"force_work"``: the energy bookkeeping per actuator and damper).
     """
 
     name = "reference"
     order = 8
     locates_events = True
     integrates_work = True
+    integrates_state = True
     vector_space_only = True
 
-    def __init__(self, *, max_evaluations: int | None = None) -> None:
+    def __init__(self, *, max_evaluations: int | None = None, force_work: bool = False) -> None:
+        self.force_work = bool(force_work)
         if max_evaluations is not None and not (
             isinstance(max_evaluations, int | np.integer) and max_evaluations >= 1
         ):
@@ -247,9 +267,10 @@ class ReferenceIntegrator(Integrator):
         """Integrate each member to its records; the forces at the records afterwards."""
         system, options, guard, records = run.system, run.options, run.guard, run.records
         assert records.work is not None
-        n, times = q.shape[1], records.t
+        n, m, times = q.shape[1], system.state_size, records.t
         budget = self.max_evaluations or 1000 * times.size + 100_000
-        out = np.empty((times.size, 2 * n + 1))
+        width = 2 * n + 1 + m + (len(system.forces) if self.force_work else 0)
+        out = np.empty((times.size, width))
         for b in range(q.shape[0]):
             failure = integrate_reference(
                 system.member(b),
@@ -261,8 +282,13 @@ class ReferenceIntegrator(Integrator):
                 guard=guard,
                 max_evaluations=int(budget),
                 out=out,
+                force_work=self.force_work,
             )
-            records.q[b], records.v[b], records.work[b] = out[:, :n], out[:, n : 2 * n], out[:, -1]
+            records.q[b], records.v[b], records.work[b] = out[:, :n], out[:, n : 2 * n], out[:, 2 * n]
+            if records.state is not None:
+                records.state[b] = out[:, 2 * n + 1 : 2 * n + 1 + m]
+            if records.force_work is not None:
+                records.force_work[b] = out[:, 2 * n + 1 + m :]
             bad = guard.diverged(records.q[b], records.v[b])
             if failure is None and not bad.any():
                 continue
@@ -276,8 +302,10 @@ class ReferenceIntegrator(Integrator):
             records.diverged_from[b] = first
         for r in range(times.size):
             state = np.nan_to_num(records.q[:, r]), np.nan_to_num(records.v[:, r])
-            records.tau[:, r] = system.accelerations(float(times[r]), *state)[1]
+            z = None if records.state is None else np.nan_to_num(records.state[:, r])
+            records.tau[:, r] = system.accelerations(float(times[r]), *state, state=z)[1]
         return "events"
 
     def __repr__(self) -> str:
-        return f"ReferenceIntegrator(max_evaluations={self.max_evaluations})"
+        extra = ", force_work=True" if self.force_work else ""
+        return f"ReferenceIntegrator(max_evaluations={self.max_evaluations}{extra})"

@@ -27,6 +27,7 @@ class SemiImplicitEuler(FixedStep):
 
     name = "semi-implicit"
     order = 1
+    integrates_state = True
 
     def __init__(self, *, fused: bool = True, compiled: bool | None = None) -> None:
         self.fused = fused
@@ -39,6 +40,14 @@ class SemiImplicitEuler(FixedStep):
         a, tau = system.accelerations(t, q, v)
         v_next = v + dt * a
         return integrate_positions(system, q, dt * v_next), v_next, tau
+
+    def step_state(
+        self, system: System, t: float, q: np.ndarray, v: np.ndarray, z: np.ndarray, dt: float
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """One step with the augmented state: ``z`` by forward Euler at ``(q, v, z)``."""
+        a, tau, rates = system.derivatives(t, q, v, state=z)
+        v_next = v + dt * a
+        return integrate_positions(system, q, dt * v_next), v_next, z + dt * rates, tau
 
     def run(self, run: Run, q: np.ndarray, v: np.ndarray) -> str:
         """Run the compiled path where it can (it records the final state too), else `steps`."""
