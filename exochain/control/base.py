@@ -1,0 +1,175 @@
+"""The `Controller` interface: a stateful force that acts on a device's own joints.
+
+A controller sees only what the device measures, its joints' angles and rates (`Sensing`:
+delay and noise), keeps an internal state integrated with the chain (`Force.state_size`: the
+simulation carries it beside ``q, v``), and outputs joint torques clipped to its saturation.
+Its state ends with three meters every integrator integrates exactly like the rest (the
+reference integrator to its tolerance): the work ``int sum_i tau_i q_i' dt`` (J), the positive
+work ``int sum_i max(tau_i q_i', 0) dt`` (J) and ``int sum_i tau_i^2 dt`` (N^2 m^2 s, for the
+RMS torque), taken with the true joint rates: the energy the actuator puts in.
+
+A subclass says how its law goes: the internal states (`internal_names`, `initial_internal`)
+and `law`, the raw torque and the internal rates from the measured angles and rates. It has no
+elementwise law, so the fast paths decline a system with a controller and the general loop runs.
+"""
+
+from __future__ import annotations
+
+import abc
+from collections.abc import Sequence
+
+import numpy as np
+
+from exochain.chain import Chain
+from exochain.control.sensing import Sensing
+from exochain.errors import ParameterError
+from exochain.forces.base import Force
+
+METERS = ("work", "positive_work", "torque_squared")
+
+
+class Controller(Force):
+    """A stateful, saturated joint-torque controller on some of a chain's joints.
+
+    Args:
+        joints: The joints it measures and drives (default: the exoskeleton's actuators).
+        saturation: The largest torque magnitude at each joint, N m.
+        sensing: What it measures (`Sensing`: delay, noise); default exact.
+        label: A name for its states (``"exo"``: ``Trajectory.meta["state_names"]`` reads
+            ``"<force index>:exo.omega[hip_a_exo]"``).
+    """
+
+    def __init__(
+        self,
+        *,
+        joints: Sequence[str] | None = None,
+        saturation: float = 40.0,
+        sensing: Sensing | None = None,
+        label: str = "exo",
+    ) -> None:
+        super().__init__(coords="joint")
+        if not (np.isfinite(saturation) and saturation > 0):
+            raise ParameterError(f"saturation={saturation!r}; accepted: a finite torque > 0 N m")
+        self.joints_input = None if joints is None else tuple(joints)
+        self.saturation = float(saturation)
+        self.sensing = sensing or Sensing()
+        self.label = label
+        self.joints: tuple[str, ...] = ()
+        self.index = np.zeros(0, dtype=int)
+        self.batch = 0
+
+    # The law, said by each subclass.
+
+    @abc.abstractmethod
+    def internal_names(self) -> tuple[str, ...]:
+        """Names of the law's own states, once the joints are known."""
+
+    @abc.abstractmethod
+    def initial_internal(self) -> np.ndarray:
+        """The law's states (B, len(internal_names)) at the start of a run."""
+
+    @abc.abstractmethod
+    def law(
+        self, t: float, x: np.ndarray, angle: np.ndarray, rate: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Return the raw torques (B, k) and the rates of the law's states x (B, m_x).
+
+        ``angle``, ``rate`` (B, k) are the measured angles (rad) and rates (rad/s) of the
+        controller's k joints.
+        """
+
+    def setup(self, chain: Chain) -> None:
+        """Fix what the law takes from the chain (its limb model); called by `prepare`."""
+
+    # The plumbing, shared.
+
+    def prepare(self, chain: Chain, batch: int) -> None:
+        """Find the joints in ``chain`` and let the law set itself up."""
+        joints = self.joints_input or chain.exoskeleton.actuators
+        if not joints:
+            raise ParameterError(
+                f"{type(self).__name__}: {chain.name} declares no exoskeleton actuators; "
+                "name the joints (joints=[...])"
+            )
+        names = list(chain.joint_names)
+        unknown = [j for j in joints if j not in names]
+        if unknown:
+            raise ParameterError(
+                f"{type(self).__name__}: joint {unknown[0]!r} is not in {chain.name}; "
+                f"accepted: {', '.join(names)}"
+            )
+        if chain.nq != chain.nv:
+            raise ParameterError(f"{type(self).__name__}: needs one angle per joint (nq == nv)")
+        self.joints = tuple(joints)
+        self.index = np.array([names.index(j) for j in joints])
+        self.batch = batch
+        self.setup(chain)
+
+    @property
+    def delayed(self) -> bool:
+        """Whether the measurement passes the delay filter."""
+        return self.sensing.delay > 0
+
+    def state_names(self) -> tuple[str, ...]:
+        """The law's states, the delay filters' (if any), then the meters (`METERS`)."""
+        filters = [f"{s}_filter[{j}]" for s in ("angle", "rate") for j in self.joints]
+        own = [*self.internal_names(), *(filters if self.delayed else []), *METERS]
+        return tuple(f"{self.label}.{name}" for name in own)
+
+    def state_size(self) -> int:
+        """The number of states per batch member."""
+        return len(self.state_names())
+
+    def initial_state(self) -> np.ndarray:
+        """The law's initial states, empty delay filters, zero meters: (B, `state_size`)."""
+        k = len(self.joints)
+        filters = 2 * k if self.delayed else 0
+        return np.concatenate(
+            [self.initial_internal(), np.zeros((self.batch, filters + len(METERS)))], axis=1
+        )
+
+    def measure(
+        self, t: float, angle: np.ndarray, rate: np.ndarray, filters: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Return the measured angles and rates (B, k) and the delay filters' rates (B, 2k)."""
+        if self.delayed:
+            true = np.concatenate([angle, rate], axis=1)
+            filter_rates = (2.0 / self.sensing.delay) * (true - filters)
+            measured = 2.0 * filters - true
+            k = angle.shape[1]
+            angle, rate = measured[:, :k], measured[:, k:]
+        else:
+            filter_rates = filters[:, :0]
+        if self.sensing.noisy:
+            angle_noise, rate_noise = self.sensing.noise(t, angle.shape[1])
+            angle, rate = angle + angle_noise, rate + rate_noise
+        return angle, rate, filter_rates
+
+    def evaluate(
+        self, t: float, q: np.ndarray, v: np.ndarray, z: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Return the joint torques (B, n) and the state rates (B, `state_size`)."""
+        k = len(self.joints)
+        m_x = z.shape[1] - len(METERS) - (2 * k if self.delayed else 0)
+        angle, rate = q[:, self.index], v[:, self.index]
+        measured_angle, measured_rate, filter_rates = self.measure(
+            t, angle, rate, z[:, m_x : z.shape[1] - len(METERS)]
+        )
+        raw, x_rates = self.law(t, z[:, :m_x], measured_angle, measured_rate)
+        torque = np.clip(raw, -self.saturation, self.saturation)
+        power = torque * rate
+        meters = np.stack(
+            [power.sum(axis=1), np.maximum(power, 0.0).sum(axis=1), (torque**2).sum(axis=1)],
+            axis=1,
+        )
+        out = np.zeros_like(v)
+        out[:, self.index] = torque
+        return out, np.concatenate([x_rates, filter_rates, meters], axis=1)
+
+    def torques(self, t: float, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """Return the controller's torques (B, k) at its own joints, N m."""
+        return self.evaluate(t, q, v, z)[0][:, self.index]
+
+    def __call__(self, t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """The torques (B, n) the controller gives at its `initial_state` (before learning)."""
+        return self.evaluate(t, q, v, self.initial_state())[0]

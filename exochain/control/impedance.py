@@ -1,0 +1,122 @@
+"""The baselines without estimation: a virtual spring-damper and the paper's relay, as controllers.
+
+Both are memoryless laws of the measured angle and rate (their state is the `Controller`
+meters alone): `Impedance` ``tau = -K (theta - theta_0) - B theta'`` (a negative ``K`` and ``B``
+compensate a share of gravity and friction), `RelayController` ``tau = E tanh(theta' / eps)``,
+the paper's relay ``E sign(phi')`` smoothed over ``eps`` so that it is a smooth law of a noisy,
+delayed measurement.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from exochain.control.base import Controller
+from exochain.control.sensing import Sensing
+from exochain.errors import ParameterError
+
+
+def _finite(**values: float) -> None:
+    for name, value in values.items():
+        if not (isinstance(value, int | float) and np.isfinite(value)):
+            raise ParameterError(f"{name}={value!r}; accepted: a finite number")
+
+
+class Impedance(Controller):
+    """A virtual spring-damper ``tau = -K (theta - theta_0) - B theta'`` at each joint.
+
+    Args:
+        stiffness: ``K``, N m/rad (negative: a share of gravity's stiffness taken away).
+        damping: ``B``, N m s/rad (negative: a share of the joint's friction compensated).
+        rest: ``theta_0``, rad.
+        joints, saturation, sensing, label: As for `Controller`.
+    """
+
+    def __init__(
+        self,
+        *,
+        stiffness: float | Sequence[float] = 0.0,
+        damping: float | Sequence[float] = 0.0,
+        rest: float = 0.0,
+        joints: Sequence[str] | None = None,
+        saturation: float = 40.0,
+        sensing: Sensing | None = None,
+        label: str = "exo",
+    ) -> None:
+        super().__init__(joints=joints, saturation=saturation, sensing=sensing, label=label)
+        self.stiffness = np.asarray(stiffness, dtype=float)
+        self.damping = np.asarray(damping, dtype=float)
+        if not (np.isfinite(self.stiffness).all() and np.isfinite(self.damping).all()):
+            raise ParameterError(f"stiffness={stiffness!r}, damping={damping!r}; accepted: finite")
+        _finite(rest=rest)
+        self.rest = float(rest)
+
+    def internal_names(self) -> tuple[str, ...]:
+        """None: a memoryless law."""
+        return ()
+
+    def initial_internal(self) -> np.ndarray:
+        """An empty (B, 0) state."""
+        return np.zeros((self.batch, 0))
+
+    def law(
+        self, t: float, x: np.ndarray, angle: np.ndarray, rate: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The spring-damper torque."""
+        return -self.stiffness * (angle - self.rest) - self.damping * rate, x
+
+    def __repr__(self) -> str:
+        return (
+            f"Impedance(stiffness={self.stiffness.tolist()}, damping={self.damping.tolist()}, "
+            f"rest={self.rest}, joints={self.joints_input})"
+        )
+
+
+class RelayController(Controller):
+    """The paper's relay on measured rates, ``tau = E tanh(theta' / eps)``.
+
+    Args:
+        gain: ``E``, N m (one for every joint, or one per joint).
+        eps: The smoothing width, rad/s.
+        joints, saturation, sensing, label: As for `Controller`.
+    """
+
+    def __init__(
+        self,
+        gain: float | Sequence[float],
+        *,
+        eps: float = 0.05,
+        joints: Sequence[str] | None = None,
+        saturation: float = 40.0,
+        sensing: Sensing | None = None,
+        label: str = "exo",
+    ) -> None:
+        super().__init__(joints=joints, saturation=saturation, sensing=sensing, label=label)
+        self.gain = np.asarray(gain, dtype=float)
+        if not np.isfinite(self.gain).all():
+            raise ParameterError(f"relay gain={gain!r}; accepted: finite torques, N m")
+        if not (np.isfinite(eps) and eps > 0):
+            raise ParameterError(f"eps={eps!r}; accepted: a finite number > 0 rad/s")
+        self.eps = float(eps)
+
+    def internal_names(self) -> tuple[str, ...]:
+        """None: a memoryless law."""
+        return ()
+
+    def initial_internal(self) -> np.ndarray:
+        """An empty (B, 0) state."""
+        return np.zeros((self.batch, 0))
+
+    def law(
+        self, t: float, x: np.ndarray, angle: np.ndarray, rate: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The smoothed relay torque."""
+        return self.gain * np.tanh(rate / self.eps), x
+
+    def __repr__(self) -> str:
+        return (
+            f"RelayController({self.gain.tolist()}, eps={self.eps}, joints={self.joints_input}, "
+            f"label={self.label!r})"
+        )
