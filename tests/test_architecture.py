@@ -29,6 +29,7 @@ LAYERS = (
     ("exochain.models",),
     ("exochain.dynamics",),
     ("exochain.forces",),
+    ("exochain.control",),
     ("exochain.simulation",),
     ("exochain.analysis",),
     ("exochain.output",),
