@@ -78,6 +78,13 @@ class Controller(Force):
         controller's k joints.
         """
 
+    def learned_frequency(self, x: np.ndarray) -> np.ndarray | None:
+        """Return the law's frequency estimate (..., k), rad/s, from its states x (..., m_x).
+
+        None for a law that estimates no frequency (the relay, a spring-damper).
+        """
+        return None
+
     def setup(self, chain: Chain) -> None:
         """Fix what the law takes from the chain (its limb model); called by `prepare`."""
 

@@ -167,6 +167,11 @@ class AdaptiveOscillatorController(Controller):
         k = len(self.joints)
         return self.oscillator.initial((self.batch, k)).reshape(self.batch, -1)
 
+    def learned_frequency(self, x: np.ndarray) -> np.ndarray:
+        """The oscillators' ``omega`` (..., k), rad/s."""
+        states = x.reshape(*x.shape[:-1], len(self.joints), self.oscillator.size)
+        return states[..., self.oscillator.harmonics]
+
     def law(
         self, t: float, x: np.ndarray, angle: np.ndarray, rate: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:

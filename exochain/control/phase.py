@@ -87,6 +87,10 @@ class PhaseController(Controller):
         mean, angle_power, rate_power = np.split(x, 3, axis=-1)
         return mean, np.sqrt(2 * angle_power), np.sqrt(rate_power / angle_power)
 
+    def learned_frequency(self, x: np.ndarray) -> np.ndarray:
+        """The frequency estimate ``sqrt(s_omega / s_theta)`` (..., k), rad/s."""
+        return self.estimates(x)[2]
+
     def phase(self, x: np.ndarray, angle: np.ndarray, rate: np.ndarray) -> np.ndarray:
         """Return the phase-portrait phase (B, k), rad, of measured angle and rate."""
         mean, amplitude, omega = self.estimates(x)

@@ -155,7 +155,7 @@ class System:
         return joint
 
     def initial_state(self) -> np.ndarray:
-        """Return the augmented state ``z`` (B, `state_size`) of the stateful forces at the start."""
+        """Return the stateful forces' augmented state ``z`` (B, `state_size`) at the start."""
         parts = [self.forces[i].initial_state() for i in self.state_slices]
         if not parts:
             return np.zeros((0, 0))
@@ -306,7 +306,8 @@ class System:
         """Return each force's joint-space `Force.conservative` part (B, n), in `forces` order."""
         q = self.chain.angles(q)
         return [
-            force.conservative(q) if force.coords == "joint"
+            force.conservative(q)
+            if force.coords == "joint"
             else force.conservative(self.to_paper(q)) @ self.T
             for force in self.forces
         ]

@@ -58,7 +58,7 @@ def forces(sensing=None):
 
 def column(traj, suffix):
     names = traj.meta["state_names"]
-    return [i for i, name in enumerate(names) if name.endswith(suffix)][0]
+    return next(i for i, name in enumerate(names) if name.endswith(suffix))
 
 
 def test_reference_energy_bookkeeping_per_actuator_and_damper(leg):

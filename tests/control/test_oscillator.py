@@ -31,7 +31,7 @@ def learn(osc, theta, t_end, x0=None):
 
 
 def last_cycle_mean(solution, t, omega, row):
-    """Mean of state ``row`` over the cycle ending at t (the ripple at the harmonics averages out)."""
+    """Mean of state ``row`` over the cycle ending at t (the harmonics' ripple averages out)."""
     times = np.linspace(t - 2 * np.pi / omega, t, 400)
     return float(np.mean(solution(times)[row]))
 
@@ -55,7 +55,8 @@ def test_sum_of_harmonics_after_forty_cycles():
 
     def theta(t):
         return 0.1 + sum(
-            a * np.sin(i * OMEGA * t + d) for i, (a, d) in enumerate(zip(amplitudes, offsets), 1)
+            a * np.sin(i * OMEGA * t + d)
+            for i, (a, d) in enumerate(zip(amplitudes, offsets, strict=True), 1)
         )
 
     osc = AdaptiveOscillator(harmonics=3, omega0=0.8 * OMEGA)

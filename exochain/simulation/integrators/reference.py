@@ -284,7 +284,8 @@ class ReferenceIntegrator(Integrator):
                 out=out,
                 force_work=self.force_work,
             )
-            records.q[b], records.v[b], records.work[b] = out[:, :n], out[:, n : 2 * n], out[:, 2 * n]
+            records.q[b], records.v[b] = out[:, :n], out[:, n : 2 * n]
+            records.work[b] = out[:, 2 * n]
             if records.state is not None:
                 records.state[b] = out[:, 2 * n + 1 : 2 * n + 1 + m]
             if records.force_work is not None:
