@@ -3,8 +3,9 @@
 For a run of a person's drive (a `Controller` labelled ``"human"``) and an exoskeleton
 controller (labelled ``"exo"``), from the controllers' recorded states (`Trajectory.state`):
 
-- the measured frequency of the first controlled joint's angle over the window
-  (`exochain.analysis.phase.frequency`), Hz, and the controller's learned one (the mean of
+- the measured frequency of the first controlled joint's angle over the window: whole cycles
+  between its first and last upward zero crossing there (a relay's motion is far from a sine,
+  and a spectral peak can be a harmonic), else `exochain.analysis.phase.frequency`, Hz; and the controller's learned one (the mean of
   its estimate over the window; None for a law without an estimate);
 - the time to lock: the earliest record after which the estimate stays within ``tolerance``
   (2 %) of the measured frequency to the end; for a law without an estimate, after which the
@@ -86,6 +87,19 @@ def columns(traj: Trajectory, label: str) -> list[int]:
     return found
 
 
+def controller_torques(chain: Chain, traj: Trajectory, controller: Controller) -> np.ndarray:
+    """Return the torques (n_t, k) of ``controller`` at its joints at each record, N m."""
+    bound = controller.bind(chain, 1)
+    assert traj.state is not None
+    z = traj.state[:, columns(traj, bound.label)]
+    return np.concatenate(
+        [
+            bound.torques(float(tk), traj.q[k : k + 1], traj.v[k : k + 1], z[k : k + 1])
+            for k, tk in enumerate(traj.t)
+        ]
+    )
+
+
 def effort(traj: Trajectory, label: str, window: tuple[float, float], joints: int) -> Effort:
     """Return the effort of the controller ``label`` over ``window`` from its meters."""
     assert traj.state is not None
@@ -128,24 +142,17 @@ def assistance(
         window = (t[0] + 2 * (t[-1] - t[0]) / 3, float(t[-1]))
     inside = (t >= window[0]) & (t <= window[1])
     angle = traj.q[:, bound.index[0]]
-    try:
-        measured = phase.frequency(t[inside], angle[inside])
-    except ExochainError:
-        measured = math.nan
+    cycles_t, cycles_f = _cycles(t, angle, window)
+    in_window = cycles_t >= window[0]
+    measured = _measured(t[inside], angle[inside], cycles_t[in_window])
     z = traj.state[:, columns(traj, bound.label)]  # type: ignore[index]
     estimate = bound.learned_frequency(z[:, : len(bound.internal_names())])
     learned = None if estimate is None else estimate[:, 0] / (2 * np.pi)
-    cycles_t, cycles_f = _cycles(t, angle, window)
     if learned is not None:
         lock = _lock(t, learned, measured, tolerance)
     else:
         lock = _lock(cycles_t, cycles_f, measured, cycle_tolerance)
-    torque = np.array(
-        [
-            bound.torques(float(tk), traj.q[k : k + 1], traj.v[k : k + 1], z[k : k + 1])[0, 0]
-            for k, tk in enumerate(t)
-        ]
-    )
+    torque = controller_torques(chain, traj, controller)[:, 0]
     human = effort(traj, "human", window, len(bound.joints))
     before = None if unassisted is None else effort(unassisted, "human", window, len(bound.joints))
     strap = (
@@ -154,7 +161,7 @@ def assistance(
         else []
     )
     exo_z = z[:, -3:]
-    steady = cycles_f[cycles_t >= window[0]]
+    steady = cycles_f[in_window]
     return Assistance(
         controller=name,
         learned_frequency_hz=None if learned is None else float(np.mean(learned[inside])),
@@ -195,6 +202,16 @@ def _cycles(
     if times.size < 2:
         return np.zeros(0), np.zeros(0)
     return times[1:], 1.0 / np.diff(times)
+
+
+def _measured(t: np.ndarray, angle: np.ndarray, crossings: np.ndarray) -> float:
+    """The window's frequency from whole cycles, else the spectral one (NaN: no motion)."""
+    if crossings.size >= 3:
+        return float((crossings.size - 1) / (crossings[-1] - crossings[0]))
+    try:
+        return phase.frequency(t, angle)
+    except ExochainError:
+        return math.nan
 
 
 def _lock(t: np.ndarray, frequency: np.ndarray, measured: float, tolerance: float) -> float | None:

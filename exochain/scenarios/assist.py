@@ -158,15 +158,18 @@ def simulate_assist(
     return traj, controller
 
 
-def run_assist(setup: AssistSetup, *, unassisted: Trajectory | None = None) -> AssistResult:
+def run_assist(
+    setup: AssistSetup, *, unassisted: Trajectory | None = None, chain: Chain | None = None
+) -> AssistResult:
     """Simulate the setup with and without assistance and measure it.
 
     Args:
         setup: The experiment.
         unassisted: A run of the same person without assistance, if already made (it depends
             on the person and the run only: `simulate_assist` at assist 0).
+        chain: The chain, if built already (else `chain_of` the setup).
     """
-    chain = chain_of(setup)
+    chain = chain or chain_of(setup)
     assisted, controller = simulate_assist(setup, chain, setup.assist)
     if unassisted is None:
         unassisted, _ = simulate_assist(setup, chain, 0.0)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 
 from exochain.chain import Chain
+from exochain.cli import assist
 from exochain.cli.options import TRUST_HELP, assignments, parse_params
 from exochain.errors import ExochainError
 from exochain.forces import Force, Relay, exo_relay
@@ -45,8 +46,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     sim.add_argument("--exo-relay", metavar="E|J=E,...", help="the exoskeleton's relay gains")
     sim.add_argument("--q0", action="append", default=[], metavar="C=V", help="initial value")
     sim.add_argument("--v0", action="append", default=[], metavar="C=V", help="initial rate")
-    sim.add_argument("--t-end", type=float, default=10.0, help="duration, s")
-    sim.add_argument("--dt", type=float, default=1e-3, help="time step, s")
+    sim.add_argument("--t-end", type=float, help="duration, s (default 10; with --controller 30)")
+    sim.add_argument("--dt", type=float, help="time step, s (default 1e-3; with --controller 2e-3)")
     sim.add_argument("--integrator", default="semi-implicit", choices=INTEGRATORS)
     sim.add_argument("--coords", choices=("paper", "joint"), default="paper")
     sim.add_argument("--pair", metavar="A,B", help="the two coordinates whose sync is measured")
@@ -54,10 +55,14 @@ def configure(parser: argparse.ArgumentParser) -> None:
     output.add_argument("--out", required=True, help="output folder")
     output.add_argument("--name", help="file stem (default: the chain's name)")
     output.add_argument("--html", action="store_true", help="also write the HTML playback")
+    assist.configure(parser)
 
 
 def handle(args: argparse.Namespace) -> int:
     """Build the chain and its forces, `run` it and print the summary and the files."""
+    if assist.wanted(args):
+        given = args.model is not None or args.urdf is not None
+        return assist.handle(args, _chain(args) if given else None)
     chain = _chain(args)
     forces: list[Force] = []
     relay = assignments("--relay", args.relay)
@@ -75,8 +80,8 @@ def handle(args: argparse.Namespace) -> int:
         v0=assignments("--v0", args.v0) or None,
         forces=forces,
         actuators=actuators,
-        t_end=args.t_end,
-        dt=args.dt,
+        t_end=10.0 if args.t_end is None else args.t_end,
+        dt=1e-3 if args.dt is None else args.dt,
         integrator=args.integrator,
         coords=args.coords,
         pair=pair,
