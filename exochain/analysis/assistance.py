@@ -5,8 +5,9 @@ controller (labelled ``"exo"``), from the controllers' recorded states (`Traject
 
 - the measured frequency of the first controlled joint's angle over the window: whole cycles
   between its first and last upward zero crossing there (a relay's motion is far from a sine,
-  and a spectral peak can be a harmonic), else `exochain.analysis.phase.frequency`, Hz; and the controller's learned one (the mean of
-  its estimate over the window; None for a law without an estimate);
+  and a spectral peak can be a harmonic), else `exochain.analysis.phase.frequency`, Hz; and
+  the controller's learned one (the mean of its estimate over the window; None for a law
+  without an estimate);
 - the time to lock: the earliest record after which the estimate stays within ``tolerance``
   (2 %) of the measured frequency to the end; for a law without an estimate, after which the
   motion's cycle frequencies (between upward zero crossings of the centred angle) stay within

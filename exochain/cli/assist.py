@@ -1,8 +1,9 @@
 """``exochain run --controller NAME`` (or ``--assist-scenario``): an assistance experiment.
 
 The person's drive and the exoskeleton controller on the chain of ``--model`` (default
-``exo_strapped``) or ``--urdf``, or as ``--assist-scenario`` says; writes ``NAME.json`` (the measures of
-`exochain.analysis.assistance`), ``NAME.png``, ``NAME.npz`` and with ``--html`` the playback.
+``exo_strapped``) or ``--urdf``, or as ``--assist-scenario`` says; writes ``NAME.json`` (the
+measures of `exochain.analysis.assistance`), ``NAME.png``, ``NAME.npz`` and with ``--html``
+the playback.
 """
 
 from __future__ import annotations
