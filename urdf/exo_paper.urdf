@@ -123,7 +123,7 @@
     <origin rpy="0 0 0" xyz="0 -0.1 0"/>
     <axis xyz="0 -1 0"/>
     <limit effort="1e6" lower="-6.283185307179586" upper="6.283185307179586" velocity="1e3"/>
-    <dynamics damping="0.0" friction="0"/>
+    <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="exo_thigh_exo">
     <inertial>
@@ -152,7 +152,7 @@
     <origin rpy="0 0 0" xyz="0 0 -0.4244"/>
     <axis xyz="0 -1 0"/>
     <limit effort="1e6" lower="-6.283185307179586" upper="6.283185307179586" velocity="1e3"/>
-    <dynamics damping="0.0" friction="0"/>
+    <dynamics damping="0.1" friction="0"/>
   </joint>
   <link name="exo_shank_exo">
     <inertial>
@@ -182,8 +182,8 @@
     <coordinate joint="hip_exo" name="phi3"/>
     <coordinate joint="knee_exo" name="phi4"/>
     <spring joint="base_x" stiffness="0.0"/>
-    <absolute_damper coefficient="0.0" joint="hip_a"/>
-    <absolute_damper coefficient="0.0" joint="knee_a"/>
+    <absolute_damper coefficient="0.5" joint="hip_a"/>
+    <absolute_damper coefficient="0.3" joint="knee_a"/>
   </exochain>
   <!-- Read by exochain.exoskeleton; other URDF parsers ignore it. -->
   <exoskeleton>

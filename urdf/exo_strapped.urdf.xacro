@@ -35,10 +35,10 @@
   <xacro:arg name="d_strap2" default="3.0"/>
   <xacro:arg name="c_x" default="0.0"/>
   <xacro:arg name="k0" default="0.0"/>
-  <xacro:arg name="k1" default="0.0"/>
-  <xacro:arg name="k2" default="0.0"/>
-  <xacro:arg name="k_exo1" default="0.0"/>
-  <xacro:arg name="k_exo2" default="0.0"/>
+  <xacro:arg name="k1" default="0.5"/>  <!-- N m s/rad: passive hip damping (physiological order) -->
+  <xacro:arg name="k2" default="0.3"/>  <!-- N m s/rad: passive knee damping -->
+  <xacro:arg name="k_exo1" default="0.1"/>  <!-- N m s/rad: the exoskeleton bearings -->
+  <xacro:arg name="k_exo2" default="0.1"/>
   <xacro:arg name="link_damping" default="absolute"/>
   <xacro:arg name="hip_width" default="0.2"/>
 

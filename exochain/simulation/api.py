@@ -15,9 +15,10 @@ import numpy.typing as npt
 import pinocchio as pin
 
 from exochain.chain import Chain, check_coords
-from exochain.errors import ParameterError
+from exochain.errors import ParameterError, SimulationDiverged
 from exochain.forces import Force
 from exochain.limits import check_memory
+from exochain.simulation.diagnosis import explain
 from exochain.simulation.guard import Guard
 from exochain.simulation.integrators import REGISTRY, Integrator, Records, Run, integrator_for
 from exochain.simulation.options import SimulationOptions
@@ -173,7 +174,10 @@ def run(
         states=system.state_size,
         forces=len(system.forces) if force_work else 0,
     )
-    path = integrator.run(Run(system, options, guard, records), q, v)
+    try:
+        path = integrator.run(Run(system, options, guard, records), q, v)
+    except SimulationDiverged as error:
+        raise explain(system, records, error) from None
     info = {
         "chain": chain.name,
         "source": chain.source,

@@ -76,9 +76,10 @@ class Records:
         records = options.records
         return cls(
             t=np.arange(records) * (options.record_every * options.dt),
-            q=np.empty((batch, records, nq)),
-            v=np.empty((batch, records, nv)),
-            tau=np.empty((batch, records, nv)),
+            # NaN until written: a divergence's diagnosis reads the records written before it.
+            q=np.full((batch, records, nq), np.nan),
+            v=np.full((batch, records, nv), np.nan),
+            tau=np.full((batch, records, nv), np.nan),
             work=np.empty((batch, records)) if work else None,
             diverged_from=np.full(batch, records),
             state=np.empty((batch, records, states)) if states else None,
