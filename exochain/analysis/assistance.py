@@ -8,13 +8,15 @@ controller (labelled ``"exo"``), from the controllers' recorded states (`Traject
   and a spectral peak can be a harmonic), else `exochain.analysis.phase.frequency`, Hz; and
   the controller's learned one (the mean of its estimate over the window; None for a law
   without an estimate);
-- the time to lock: the earliest record after which the estimate stays within ``tolerance``
-  (2 %) of the measured frequency to the end; for a law without an estimate, after which the
+- the time to lock: the earliest record after which the estimate (its mean over the last
+  period: it ripples at the motion's harmonics) stays within ``tolerance`` (2 %) of the
+  measured frequency to the end; for a law without an estimate, after which the
   motion's cycle frequencies (between upward zero crossings of the centred angle) stay within
   ``cycle_tolerance`` (5 %: on ``exo_strapped`` the free base makes single cycles jitter by
   ~2.5 % about the mean); None if it never does;
 - the phase lag of the assistance: the phase of the exoskeleton torque minus that of the joint
-  angle at the measured frequency (the first Fourier coefficients over the window), deg in
+  angle at the measured frequency (the first Fourier coefficients over the window's last whole
+  cycles), deg in
   (-180, 180]; positive: the torque leads (+90: in phase with the rate, all power in);
 - the person's effort over the window: positive work (J), RMS torque (N m), mean power (W),
   from the drive's meters; with an unassisted run of the same person, the effort reduction
@@ -150,7 +152,7 @@ def assistance(
     estimate = bound.learned_frequency(z[:, : len(bound.internal_names())])
     learned = None if estimate is None else estimate[:, 0] / (2 * np.pi)
     if learned is not None:
-        lock = _lock(t, learned, measured, tolerance)
+        lock = _lock(t, _cycle_mean(t, learned, measured), measured, tolerance)
     else:
         lock = _lock(cycles_t, cycles_f, measured, cycle_tolerance)
     torque = controller_torques(chain, traj, controller)[:, 0]
@@ -215,6 +217,19 @@ def _measured(t: np.ndarray, angle: np.ndarray, crossings: np.ndarray) -> float:
         return math.nan
 
 
+def _cycle_mean(t: np.ndarray, values: np.ndarray, frequency: float) -> np.ndarray:
+    """The mean of ``values`` over the period ``1 / frequency`` before each record.
+
+    An estimate ripples at the motion's harmonics; its lock is that of its cycle mean.
+    """
+    if not np.isfinite(frequency) or frequency <= 0:
+        return values
+    width = max(1, round(1.0 / (frequency * float(np.median(np.diff(t))))))
+    sums = np.concatenate([[0.0], np.cumsum(values)])
+    counts = np.minimum(np.arange(1, values.size + 1), width)
+    return (sums[1:] - sums[np.arange(values.size) + 1 - counts]) / counts
+
+
 def _lock(t: np.ndarray, frequency: np.ndarray, measured: float, tolerance: float) -> float | None:
     """The earliest time after which ``frequency`` stays within tolerance of ``measured``."""
     if not np.isfinite(measured) or frequency.size == 0:
@@ -231,6 +246,11 @@ def _lag(t: np.ndarray, torque: np.ndarray, angle: np.ndarray, frequency: float)
     """Phase of the torque minus that of the angle at ``frequency`` (Hz), deg in (-180, 180]."""
     if not np.isfinite(frequency) or np.allclose(torque, 0.0):
         return math.nan
+    cycles = math.floor((t[-1] - t[0]) * frequency)
+    if cycles < 1:
+        return math.nan
+    whole = t >= t[-1] - cycles / frequency  # whole cycles: no leakage from a partial one
+    t, torque, angle = t[whole], torque[whole], angle[whole]
     basis = np.exp(-2j * np.pi * frequency * t)
     weights = np.gradient(t)
     lead = np.angle(np.sum(torque * basis * weights)) - np.angle(

@@ -54,8 +54,9 @@ def _hips(chain: Chain) -> tuple[str, ...]:
     """The exoskeleton's actuated joints on the base (its hips)."""
     model = chain.model
     ids = {name: model.getJointId(name) for name in chain.exoskeleton.actuators}
-    base = {model.parents[i] for i in ids.values()}
-    root = min(base)
+    if not ids:
+        return ()
+    root = min(model.parents[i] for i in ids.values())
     return tuple(name for name, i in ids.items() if model.parents[i] == root)
 
 
@@ -87,6 +88,10 @@ def setup_from(args: argparse.Namespace, chain: Chain) -> AssistSetup:
         if not math.isfinite(args.assist):
             raise ExochainError(f"--assist {args.assist!r}: accepted: a finite fraction")
         changes["assist"] = args.assist
+    if args.assist_scenario:
+        for key in ("t_end", "dt"):
+            if getattr(args, key) is not None:
+                changes[key] = getattr(args, key)
     if args.person:
         changes["person"] = args.person
         changes["person_options"] = {}
