@@ -7,6 +7,16 @@ the command line start without loading Pinocchio, matplotlib or meshcat until th
 from .analysis.modes import Mode, ModeAnalysis, normal_modes
 from .analysis.sync import SyncMode, SyncResult, analyze
 from .chain import Chain
+from .control import (
+    AdaptiveOscillator,
+    AdaptiveOscillatorController,
+    Controller,
+    Impedance,
+    IntrinsicOscillator,
+    PhaseController,
+    RelayController,
+    Sensing,
+)
 from .coordinates import PaperCoordinates
 from .dynamics.closed_form import ClosedForm, closed_form
 from .dynamics.matrix_form import MatrixForm, matrix_form
@@ -43,13 +53,18 @@ __version__: str
 __all__ = [
     "BUILTIN_MODELS",
     "INTEGRATORS",
+    "AdaptiveOscillator",
+    "AdaptiveOscillatorController",
     "Chain",
     "ClosedForm",
+    "Controller",
     "CoordinatesError",
     "ExochainError",
     "ExoskeletonSpec",
     "Force",
+    "Impedance",
     "Integrator",
+    "IntrinsicOscillator",
     "MatrixForm",
     "Mode",
     "ModeAnalysis",
@@ -58,12 +73,15 @@ __all__ = [
     "PaperCoordinates",
     "ParameterError",
     "Passive",
+    "PhaseController",
     "PlaybackError",
     "Relay",
+    "RelayController",
     "Scenario",
     "ScenarioError",
     "ScenarioRun",
     "SegmentPair",
+    "Sensing",
     "SimulationDiverged",
     "SimulationOptions",
     "Spring",
