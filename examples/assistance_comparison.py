@@ -24,13 +24,14 @@ import time
 from pathlib import Path
 
 from exochain.control import CONTROLLER_NAMES
+from exochain.errors import SimulationDiverged
 from exochain.scenarios.assist import AssistSetup, chain_of, run_assist, simulate_assist
 
 PEOPLE = {
     "oscillator": {"amplitude": 0.3, "frequency": 0.8, "stiffness": 200.0, "damping": 5.0},
     "relay": {"gain": 2.0},
 }
-SWEEP = (0.25, 0.5, 0.75, 1.0, 1.25, 1.5)
+SWEEP = (0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0)
 MARKER = "<!-- assistance table -->"
 
 
@@ -49,6 +50,13 @@ def number(value: object, form: str) -> str:
     return "-" if value is None else format(value, form)
 
 
+def diverged(error: SimulationDiverged) -> str:
+    """The cause of a divergence, as `SimulationDiverged` tells it."""
+    cause = "energy pumping" if "energy pumping" in str(error) else "integrator instability"
+    t = str(error).split("t=")[1].split(" s")[0]
+    return f"diverged at {t} s ({cause})"
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--t-end", type=float, default=30.0, help="duration of each run, s")
@@ -65,7 +73,12 @@ def main() -> None:
         chain = chain_of(base)
         unassisted, _ = simulate_assist(base, chain, 0.0)
         for name in CONTROLLER_NAMES:
-            m = run_assist(setup(person, name, 0.5, args.t_end), unassisted=unassisted).measures
+            try:
+                m = run_assist(setup(person, name, 0.5, args.t_end), unassisted=unassisted).measures
+            except SimulationDiverged as error:
+                rows.append(f"| {name} | {person} | {diverged(error)} | | | | | no |")
+                print(rows[-1], flush=True)
+                continue
             rows.append(
                 f"| {name} | {person} | {number(m.time_to_lock_s, '.1f')} "
                 f"| {number(m.learned_frequency_hz, '.3f')} / {m.measured_frequency_hz:.3f} "
@@ -78,7 +91,12 @@ def main() -> None:
             sweep.append("|---|---|---|---|")
             for assist in SWEEP:
                 run = setup(person, "adaptive-oscillator", assist, args.t_end)
-                m = run_assist(run, unassisted=unassisted).measures
+                try:
+                    m = run_assist(run, unassisted=unassisted).measures
+                except SimulationDiverged as error:
+                    sweep.append(f"| {assist:g} | {diverged(error)} | | no |")
+                    print(sweep[-1], flush=True)
+                    continue
                 sweep.append(
                     f"| {assist:g} | {number(m.effort_reduction, '+.0%')} "
                     f"| {m.exo_positive_work_J:.0f} | {'yes' if m.synchronized else 'no'} |"

@@ -16,6 +16,9 @@ HUMAN = {"m0": 45.0, "m1": 10.0, "m2": 4.3, "l1": 0.42, "l2": 0.5}
 HUMAN |= {"com1": 0.41, "com2": 0.52, "gyr1": 0.33, "gyr2": 0.31}
 EXO = {"m_exo1": 3.2, "m_exo2": 1.9, "com_exo1": 0.45, "com_exo2": 0.55}
 EXO |= {"gyr_exo1": 0.27, "gyr_exo2": 0.3}
+# The exoskeleton models' default passive damping off: these tests compare undamped chains
+# (model 2 has none by default) and check conservation.
+EXO |= {"k1": 0.0, "k2": 0.0, "k_exo1": 0.0, "k_exo2": 0.0}
 NO_STRAPS = {"c_strap1": 0.0, "c_strap2": 0.0, "d_strap1": 0.0, "d_strap2": 0.0}
 LEGS = ("hip_a", "knee_a", "hip_b", "knee_b")
 START = {"x": 0.0, "phi1": 0.4, "phi2": 0.1, "phi3": -0.3, "phi4": -0.5}
@@ -238,7 +241,8 @@ def test_a_bad_exoskeleton_element_is_a_model_error() -> None:
 def test_the_closed_form_equations_write_the_straps_out() -> None:
     from exochain.dynamics.closed_form import closed_form
 
-    chain = load_model("exo_strapped", c_strap1=250.0, d_strap1=2.0, c_strap2=0.0, d_strap2=0.0)
+    straps = {"c_strap1": 250.0, "d_strap1": 2.0, "c_strap2": 0.0, "d_strap2": 0.0}
+    chain = load_model("exo_strapped", **straps, k1=0.0, k2=0.0, k_exo1=0.0, k_exo2=0.0)
     form = closed_form(chain, coords="paper")
     i, e = chain.paper.names.index("phi1"), chain.paper.names.index("phi1_exo")
     np.testing.assert_allclose(form.stiffness[[i, i, e, e], [i, e, i, e]], [250, -250, -250, 250])
