@@ -84,7 +84,10 @@ class Assistance:
 def columns(traj: Trajectory, label: str) -> list[int]:
     """Return the columns of `Trajectory.state` of the controller labelled ``label``."""
     names = traj.meta.get("state_names", [])
-    found = [i for i, name in enumerate(names) if name.split(":", 1)[1].startswith(f"{label}.")]
+    assert isinstance(names, list)
+    found = [
+        i for i, name in enumerate(names) if str(name).split(":", 1)[-1].startswith(f"{label}.")
+    ]
     if traj.state is None or not found:
         raise ParameterError(f"the trajectory records no controller labelled {label!r}")
     return found

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import abc
 from collections.abc import Sequence
+from typing import cast
 
 import numpy as np
 
@@ -89,6 +90,10 @@ class Controller(Force):
         """Fix what the law takes from the chain (its limb model); called by `prepare`."""
 
     # The plumbing, shared.
+
+    def bind(self, chain: Chain, batch: int) -> Controller:
+        """Return a copy bound to ``chain`` for ``batch`` states (`Force.bind`)."""
+        return cast(Controller, super().bind(chain, batch))
 
     def prepare(self, chain: Chain, batch: int) -> None:
         """Find the joints in ``chain`` and let the law set itself up."""

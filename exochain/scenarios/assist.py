@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import numpy as np
 
@@ -91,14 +92,16 @@ def chain_of(setup: AssistSetup) -> Chain:
     """The setup's chain."""
     if setup.mount is not None:
         path, keep = setup.mount
-        return mount(example_robot_data_robots() / path, list(keep), base="slider", **setup.params)  # type: ignore[arg-type]
-    return load_model(setup.model, **setup.params)
+        base: dict[str, Any] = dict(setup.params)
+        return mount(example_robot_data_robots() / path, list(keep), base="slider", **base)
+    params: dict[str, Any] = dict(setup.params)
+    return load_model(setup.model, **params)
 
 
 def person_drive(setup: AssistSetup, chain: Chain) -> Controller:
     """The person's drive on the human joints beside ``setup.exo_joints``."""
     joints = human_joints(chain, setup.exo_joints)
-    options = dict(setup.person_options)
+    options: dict[str, Any] = dict(setup.person_options)
     if setup.person == "relay":
         unknown = sorted(set(options) - {"gain"})
         if unknown:
