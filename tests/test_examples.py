@@ -25,3 +25,19 @@ def test_exoskeleton_person(
     assert len(summary["comfort"]["pairs"]) == 4
     assert summary["comfort"]["actuator_energy_j"] > 0
     assert "exoskeleton actuators injected" in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_assistance_comparison_prints_the_table(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    readme = tmp_path / "README.md"
+    readme.write_text("before\n<!-- assistance table -->\nold\n<!-- assistance table -->\nafter\n")
+    argv = ["assistance_comparison.py", "--t-end", "2", "--readme", str(readme)]
+    monkeypatch.setattr(sys, "argv", argv)
+    runpy.run_path(str(EXAMPLES / "assistance_comparison.py"), run_name="__main__")
+    out = capsys.readouterr().out
+    assert "| adaptive-oscillator | oscillator |" in out and "| 1.25 |" in out
+    text = readme.read_text()
+    assert text.startswith("before\n") and text.endswith("after\n") and "old" not in text
+    assert text.count("| relay | ") == 2
