@@ -174,9 +174,12 @@ def run(
         states=system.state_size,
         forces=len(system.forces) if force_work else 0,
     )
+    start = (q.copy(), v.copy())  # a fast path may step in place
     try:
         path = integrator.run(Run(system, options, guard, records), q, v)
     except SimulationDiverged as error:
+        if guard.raise_:
+            integrator.replay(Run(system, options, guard, records), *start)
         raise explain(system, records, error) from None
     info = {
         "chain": chain.name,

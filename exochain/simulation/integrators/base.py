@@ -15,6 +15,7 @@ from typing import ClassVar
 import numpy as np
 import pinocchio as pin
 
+from exochain.errors import SimulationDiverged
 from exochain.simulation.guard import Guard
 from exochain.simulation.options import SimulationOptions
 from exochain.simulation.system import System
@@ -141,6 +142,14 @@ class Integrator(abc.ABC):
     def run(self, run: Run, q: np.ndarray, v: np.ndarray) -> str:
         """Integrate from (B, nq), (B, nv) states, fill ``run.records``; return the path's name."""
 
+    def replay(self, run: Run, q: np.ndarray, v: np.ndarray) -> None:
+        """Refill ``run.records`` up to a divergence the same way whichever path ran.
+
+        A fast path may not have written the records of its last block; the divergence's
+        diagnosis reads them. Default: the records stay as the run left them.
+        """
+        return None
+
     def __repr__(self) -> str:
         return f"{type(self).__name__}()"
 
@@ -190,6 +199,18 @@ class FixedStep(Integrator):
             if records.state is not None:
                 records.state[:, -1] = z
         return path
+
+    def replay(self, run: Run, q: np.ndarray, v: np.ndarray) -> None:
+        """Run the general loop again until it diverges (the fast paths' steps are the same)."""
+        z = run.system.initial_state() if run.system.state_size else np.zeros((q.shape[0], 0))
+        records = run.records
+        for array in (records.q, records.v, records.tau, records.state):
+            if array is not None:
+                array[:] = np.nan  # what the fast path wrote past the divergence goes
+        try:
+            general_loop(self.step_state, run, np.array(q), np.array(v), z)
+        except SimulationDiverged:
+            pass
 
     def steps(self, run: Run, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, str]:
         """Run every step; return the final q, v and the path (``"general"``)."""
