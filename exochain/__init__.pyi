@@ -11,6 +11,16 @@ from .analysis.modes import Mode, ModeAnalysis, normal_modes
 from .analysis.orbits import PeriodicOrbit, find_orbit
 from .analysis.sync import SyncMode, SyncResult, analyze
 from .chain import Chain
+from .control import (
+    AdaptiveOscillator,
+    AdaptiveOscillatorController,
+    Controller,
+    Impedance,
+    IntrinsicOscillator,
+    PhaseController,
+    RelayController,
+    Sensing,
+)
 from .coordinates import PaperCoordinates
 from .dynamics.closed_form import ClosedForm, closed_form
 from .dynamics.matrix_form import MatrixForm, matrix_form
@@ -50,17 +60,22 @@ __version__: str
 __all__ = [
     "BUILTIN_MODELS",
     "INTEGRATORS",
+    "AdaptiveOscillator",
+    "AdaptiveOscillatorController",
     "Bifurcation",
     "Branch",
     "Chain",
     "ClosedForm",
+    "Controller",
     "CoordinatesError",
     "ExochainError",
     "ExoskeletonSpec",
     "Floquet",
     "Flow",
     "Force",
+    "Impedance",
     "Integrator",
+    "IntrinsicOscillator",
     "MatrixForm",
     "Mode",
     "ModeAnalysis",
@@ -71,12 +86,15 @@ __all__ = [
     "ParameterError",
     "Passive",
     "PeriodicOrbit",
+    "PhaseController",
     "PlaybackError",
     "Relay",
+    "RelayController",
     "Scenario",
     "ScenarioError",
     "ScenarioRun",
     "SegmentPair",
+    "Sensing",
     "SimulationDiverged",
     "SimulationOptions",
     "Spring",

@@ -6,6 +6,7 @@ import argparse
 import sys
 
 from exochain.chain import Chain
+from exochain.cli import assist
 from exochain.cli.options import TRUST_HELP, assignments, parse_params
 from exochain.errors import ExochainError
 from exochain.forces import Force, Relay, exo_relay
@@ -28,6 +29,7 @@ EXAMPLES: tuple[str, ...] = (
     "exochain run --urdf human.urdf --keep LeftHip,RightHip --base slider --out runs",
 )
 DEFAULT_T_END = 10.0  # s
+DEFAULT_DT = 1e-3  # s
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -94,8 +96,14 @@ def configure(parser: argparse.ArgumentParser) -> None:
         metavar="C=V",
         help="initial rate, rad/s or m/s (default: 0)",
     )
-    sim.add_argument("--t-end", type=float, help=f"duration, s (default: {DEFAULT_T_END:g})")
-    sim.add_argument("--dt", type=float, default=1e-3, help="time step, s")
+    sim.add_argument(
+        "--t-end",
+        type=float,
+        help=f"duration, s (default: {DEFAULT_T_END:g}; with --controller 30)",
+    )
+    sim.add_argument(
+        "--dt", type=float, help=f"time step, s (default: {DEFAULT_DT:g}; with --controller 0.002)"
+    )
     sim.add_argument(
         "--integrator", default="semi-implicit", choices=INTEGRATORS, help="the time stepper"
     )
@@ -114,10 +122,14 @@ def configure(parser: argparse.ArgumentParser) -> None:
     output.add_argument("--out", required=True, help="output folder")
     output.add_argument("--name", help="file stem (default: the chain's name)")
     output.add_argument("--html", action="store_true", help="also write the HTML playback")
+    assist.configure(parser)
 
 
 def handle(args: argparse.Namespace) -> int:
     """Build the chain and its forces, `run` it and print the summary and the files."""
+    if assist.wanted(args):
+        given = args.model is not None or args.urdf is not None
+        return assist.handle(args, _chain(args) if given else None)
     chain = _chain(args)
     forces: list[Force] = []
     relay = assignments("--relay", args.relay)
@@ -137,7 +149,7 @@ def handle(args: argparse.Namespace) -> int:
         forces=forces,
         actuators=actuators,
         t_end=t_end,
-        dt=args.dt,
+        dt=DEFAULT_DT if args.dt is None else args.dt,
         integrator=args.integrator,
         coords=args.coords,
         pair=pair,
@@ -196,7 +208,8 @@ def _report_defaults(args: argparse.Namespace, result: RunResult) -> None:
         forces = "; ".join(run_record["forces"]) or "none"
         print(f"forces (default, no --relay): the model's own only: {forces}")
     if args.t_end is None:
-        print(f"duration (default, no --t-end): {run_record['t_end']:g} s, dt {args.dt:g} s")
+        dt = DEFAULT_DT if args.dt is None else args.dt
+        print(f"duration (default, no --t-end): {run_record['t_end']:g} s, dt {dt:g} s")
     if not args.relay and not args.exo_relay:
         print(
             "exochain: warning: no force drives the chain (no --relay, no --exo-relay): it "

@@ -26,6 +26,7 @@ class SemiImplicitEuler(CompiledPath):
 
     name = "semi-implicit"
     order = 1
+    integrates_state = True
 
     def __init__(self, *, fused: bool = True, compiled: bool | None = None) -> None:
         self.fused = fused
@@ -38,6 +39,14 @@ class SemiImplicitEuler(CompiledPath):
         a, tau = system.accelerations(t, q, v)
         v_next = v + dt * a
         return integrate_positions(system, q, dt * v_next), v_next, tau
+
+    def step_state(
+        self, system: System, t: float, q: np.ndarray, v: np.ndarray, z: np.ndarray, dt: float
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """One step with the augmented state: ``z`` by forward Euler at ``(q, v, z)``."""
+        a, tau, rates = system.derivatives(t, q, v, state=z)
+        v_next = v + dt * a
+        return integrate_positions(system, q, dt * v_next), v_next, z + dt * rates, tau
 
     def steps(self, run: Run, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, str]:
         """Run the fused fast path where the system supports it, else the general loop."""
