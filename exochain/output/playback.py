@@ -117,7 +117,7 @@ def build_animation(
             ``fps`` or ``speed``, or a visual geometry (a mesh file) cannot be loaded.
     """
     fps, speed = check_timing(fps=fps, speed=speed)
-    times, q = _resample(chain, traj, fps, speed)
+    times, q = resample(chain, traj, fps, speed)
     geoms = chain.visual_model.geometryObjects
     if len(times) * len(geoms) > _MAX_KEYFRAMES:
         raise PlaybackError(f"{len(times)} frames x {len(geoms)} nodes: lower fps or raise speed")
@@ -259,7 +259,15 @@ def _number(name: str, value: object, low: float, high: float) -> float:
     return number
 
 
-def _resample(chain: Chain, traj: Trajectory, fps: float, speed: float) -> tuple[np.ndarray, ...]:
+def resample(chain: Chain, traj: Trajectory, fps: float, speed: float) -> tuple[np.ndarray, ...]:
+    """Return the frames' simulation times (n_frames,) and configurations (n_frames, nq).
+
+    Frame ``k`` shows ``t[0] + k * speed / fps`` (see `build_animation`); ``fps`` and ``speed``
+    are checked already (`check_timing`).
+
+    Raises:
+        PlaybackError: The trajectory does not match the chain, is empty or not finite.
+    """
     t, q = np.asarray(traj.t, dtype=float), np.asarray(traj.q, dtype=float)
     if q.ndim != 2:
         raise PlaybackError(f"q has shape {q.shape}; accepted: (n_t, nq) (index a batch: traj[i])")

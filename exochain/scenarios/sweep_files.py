@@ -18,6 +18,7 @@ import numpy as np
 from exochain._io import make_folder, to_json, write_files
 from exochain.output.figures import png_bytes
 from exochain.scenarios.scenario import FORCE_KINDS
+from exochain.scenarios.scenario_run import load_chain
 from exochain.scenarios.sweep import MODES, Axis, SweepResult
 
 COLORS = ("#2b6cb0", "#e07b39", "#6aa84f", "#bbbbbb", "#f1e6b8", "#222222", "#ffffff")
@@ -40,10 +41,57 @@ def _scenario_value(result: SweepResult, axis: Axis) -> float:
     return float(values[i])
 
 
+# (what the entry is, its unit on an angle, its unit on a base translation)
+_MEANINGS = {
+    "q0": ("initial value", "rad", "m"),
+    "v0": ("initial rate", "rad/s", "m/s"),
+    "relay": ("relay moment", "N m", "N"),
+    "damping": ("damping", "N m s/rad", "N s/m"),
+    "stiffness": ("stiffness", "N m/rad", "N/m"),
+}
+
+
+def axis_label(result: SweepResult, axis: Axis) -> str:
+    """The axis' label: the swept entries, what they are and their unit.
+
+    Initial values read ``phi1(0)`` (``phi1'(0)`` for a rate), so that they are not taken for
+    the coordinate over time.
+    """
+    is_angle = load_chain(result.scenario).paper.is_angle
+    coords = result.scenario.coords
+    names = []
+    for part, (kind, i) in zip(axis.name.split("+"), axis.targets, strict=True):
+        if kind == "q0":
+            names.append(f"{coords[i]}(0)")
+        elif kind == "v0":
+            names.append(f"{coords[i]}'(0)")
+        else:
+            names.append(part)
+    kind, i = axis.targets[0]
+    meaning, angular, linear = _MEANINGS[kind]
+    where = "" if kind in ("q0", "v0") else f" on {', '.join(coords[j] for _, j in axis.targets)}"
+    unit = angular if is_angle[i] else linear
+    return f"{' = '.join(names)}: {meaning}{where} ({unit})"
+
+
+def _grid_ticks(ax_axis: object, axis: Axis) -> None:
+    """Tick the grid values themselves (at most about 7 of them), nothing outside the grid."""
+    from matplotlib.ticker import FixedLocator, NullLocator
+
+    values = np.array(axis.values)
+    step = max(1, math.ceil(len(values) / 7))
+    ticks = values[::step]
+    ax_axis.set_major_locator(FixedLocator(ticks))  # type: ignore[attr-defined]
+    ax_axis.set_minor_locator(NullLocator())  # type: ignore[attr-defined]
+    labels = [f"{v:.0f}" if abs(v) >= 1e3 else f"{v:.3g}" for v in ticks]  # 3162, not 3.16e+03
+    ax_axis.set_ticklabels(labels)  # type: ignore[attr-defined]
+
+
 def heatmap_png(result: SweepResult) -> bytes:
     """The final mode over the grid as a categorical heatmap, PNG bytes.
 
-    A star marks the scenario's own point when it lies inside the grid.
+    Each cell is centred on its grid point; the axes are ticked at grid values only. A star
+    marks the scenario's own point when it lies inside the grid.
     """
     from matplotlib.colors import BoundaryNorm, ListedColormap
     from matplotlib.figure import Figure
@@ -61,7 +109,8 @@ def heatmap_png(result: SweepResult) -> bytes:
     )
     if result.x.log:
         ax.set_xscale("log")
-    ax.set_xlabel(result.x.name)
+    ax.set_xlabel(axis_label(result, result.x))
+    _grid_ticks(ax.xaxis, result.x)
     point = [
         _scenario_value(result, result.x),
         _scenario_value(result, result.y) if result.y else 0.5,
@@ -69,7 +118,8 @@ def heatmap_png(result: SweepResult) -> bytes:
     if result.y:
         if result.y.log:
             ax.set_yscale("log")
-        ax.set_ylabel(result.y.name)
+        ax.set_ylabel(axis_label(result, result.y))
+        _grid_ticks(ax.yaxis, result.y)
     else:
         ax.set_yticks([])
     inside = (
@@ -86,10 +136,12 @@ def heatmap_png(result: SweepResult) -> bytes:
             Patch(facecolor="white", edgecolor="black", label=f"{result.scenario.name} (star)")
         )
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8)
-    pair = " vs ".join(result.scenario.pair)
+    pair = " - ".join(result.scenario.pair)
+    swept = " and ".join(axis_label(result, a).split(":")[0] for a in (result.x, result.y) if a)
     ax.set_title(
-        f"{result.scenario.label} ({result.scenario.model}): final mode of {pair}, "
-        f"{result.t_end:g} s runs",
+        f"Final synchronization mode of {pair} in {result.t_end:g} s runs\n"
+        f"over {swept}; {result.scenario.label} ({result.scenario.model}), other values as "
+        "the scenario's",
         fontsize=9,
     )
     return png_bytes(figure)
