@@ -241,7 +241,7 @@ def _phase_axes(ax: Axes, run: RunLike) -> None:
     s = run.sync
     w0, w1 = s.window
     ax.axvspan(
-        w0, w1, color="#000000", alpha=0.06, zorder=0, label=f"analysis window {w0:g}-{w1:g} s"
+        w0, w1, color="#000000", alpha=0.06, zorder=0, label=f"analysis window {w0:.4g}-{w1:.4g} s"
     )
     curves = []
     results = [(run.scenario.pair, s), *run.also]
@@ -300,7 +300,7 @@ def _summary(run: RunLike) -> str:
     if s.time_to_sync_s is not None:
         parts.append(f"sync after {s.time_to_sync_s:.1f} s")
     verdict = "agrees" if run.agrees else "DISAGREES"
-    measured = f"measured over {w0:g}-{w1:g} s: {'; '.join(parts)}"
+    measured = f"measured over {w0:.4g}-{w1:.4g} s: {'; '.join(parts)}"
     return f"{measured} (claim: {run.scenario.claim.mode.value}, {verdict})"
 
 

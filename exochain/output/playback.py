@@ -18,6 +18,7 @@ bytes.
 from __future__ import annotations
 
 import base64
+import html
 import json
 import math
 import re
@@ -40,10 +41,15 @@ from pinocchio.visualize import MeshcatVisualizer
 from exochain._io import write_text
 from exochain.chain import Chain
 from exochain.errors import PlaybackError
+from exochain.output.figures import PhasePlot
+from exochain.output.legend import scene_legend
+from exochain.output.page_template import TEMPLATE
 from exochain.simulation.trajectory import Trajectory
 
 _MAX_KEYFRAMES = 2_000_000  # frames x nodes, about 250 MB of HTML
 _FOV = 40.0  # the camera's vertical field of view, degrees
+_OBLIQUE, _RAISE = 30.0, 12.0  # deg: the camera's turn about the vertical and its elevation
+_FLAT = 0.02  # m: a chain spreading less than this sideways is seen straight in profile
 _VIEWER = Path(meshcat.__file__).parent / "viewer" / "dist"  # meshcat's VIEWER_ROOT
 _UUID1 = re.compile(r"[0-9a-f]{8}-[0-9a-f]{4}-1[0-9a-f]{3}-[0-9a-f]{4}-[0-9a-f]{12}")
 _IDS = uuid.UUID("6d1f6a3e-2b1c-5c8e-9a57-3c0b8e4f2a10")  # the namespace of the stable ids
@@ -160,8 +166,9 @@ def to_html(
     *,
     fps: float = 30.0,
     speed: float = 1.0,
-    overlay: bytes | str | Path | None = None,
+    overlay: PhasePlot | bytes | str | Path | None = None,
     loop: bool = True,
+    title: str | None = None,
 ) -> Path:
     """Write a self-contained HTML page that plays ``traj``, atomically.
 
@@ -171,9 +178,11 @@ def to_html(
         path: The HTML file to write.
         fps: Playback frame rate, 1 to 120.
         speed: Simulation seconds per playback second.
-        overlay: A PNG image (bytes or a file path), e.g. the phase difference over time, shown
-            in the lower left corner of the page.
+        overlay: A phase plot (`exochain.output.figures.phase_plot`: a time cursor follows the
+            animation over it) or any PNG image (bytes or a file path), shown in the panel
+            under the model, beside the legend of its colours.
         loop: Repeat the animation (else play it once).
+        title: The page's title, e.g. the scenario and figure (default: the chain's name).
 
     Returns:
         ``path``.
@@ -182,8 +191,8 @@ def to_html(
         PlaybackError: Bad input (see `build_animation`), an unreadable or non-PNG overlay.
         OutputError: ``path`` cannot be written; no partial file is left behind.
     """
-    html = page(chain, traj, fps=fps, speed=speed, overlay=overlay, loop=loop)
-    return write_text(path, html)
+    text = page(chain, traj, fps=fps, speed=speed, overlay=overlay, loop=loop, title=title)
+    return write_text(path, text)
 
 
 def page(
@@ -192,23 +201,42 @@ def page(
     *,
     fps: float = 30.0,
     speed: float = 1.0,
-    overlay: bytes | str | Path | None = None,
+    overlay: PhasePlot | bytes | str | Path | None = None,
     loop: bool = True,
+    title: str | None = None,
 ) -> str:
     """Return the self-contained HTML page `to_html` writes (the same run: the same text).
+
+    The page has the 3D view on top and, under it (never over the model), a panel with the
+    overlay and its time cursor, the simulation time, and the legend of the model's colours.
 
     Raises:
         PlaybackError: Bad input (see `build_animation`), an unreadable or non-PNG overlay.
     """
-    image = "" if overlay is None else _overlay(overlay)
+    plot = overlay if isinstance(overlay, PhasePlot) else None
+    image = "" if overlay is None else _overlay(overlay.png if plot else overlay)  # type: ignore[union-attr]
     playback = build_animation(chain, traj, fps=fps, speed=speed)
     blobs = [base64.b64encode(umsgpack.packb(c)).decode() for c in playback.lowered(loop=loop)]
-    return _TEMPLATE.format(
-        title=chain.name.replace("&", "&amp;").replace("<", "&lt;"),
+    legend = "".join(
+        f'<li><span class="swatch" style="background:{colour}"></span>{html.escape(text)}</li>'
+        for colour, text in scene_legend(chain)
+    )
+    axis = (
+        (0.0, 1.0, float(traj.t[0]), float(traj.t[-1]))
+        if plot is None
+        else (plot.left, plot.right, plot.t0, plot.t1)
+    )
+    return TEMPLATE.format(
+        title=html.escape(title or chain.name),
         main_js=(_VIEWER / "main.min.js").read_text(encoding="utf-8"),
         commands=json.dumps(blobs),
         frames=playback.n_frames,
         overlay=image,
+        cursor='<div id="exochain-cursor"></div>' if plot else "",
+        legend=legend,
+        timing=json.dumps(
+            {"start": float(playback.times[0]), "speed": playback.speed, "axis": axis}
+        ),
     )
 
 
@@ -304,6 +332,9 @@ def _stage(visualizer: meshcat.Visualizer, low: np.ndarray, high: np.ndarray) ->
 
     meshcat's orbit camera looks at the scene origin, so the scene moves instead: the model
     (``/meshcat``), the grid and the world axes are shifted by minus the centre of the motion.
+    A chain that spreads sideways (two legs side by side) is seen slightly obliquely, turned
+    `_OBLIQUE` deg about the vertical and raised `_RAISE` deg, so that legs swinging in phase
+    do not hide one another; a chain in one plane is seen straight in profile.
     """
     centre, half = (low + high) / 2, (high - low) / 2
     visualizer["/Background"].set_property("top_color", [1.0, 1.0, 1.0])
@@ -312,12 +343,17 @@ def _stage(visualizer: meshcat.Visualizer, low: np.ndarray, high: np.ndarray) ->
     grid[2] = low[2]
     for node, at in (("/meshcat", np.zeros(3)), ("/Axes", np.zeros(3)), ("/Grid", grid)):
         visualizer[node].set_transform(pin.SE3(np.eye(3), at - centre).homogeneous)
-    reach = max(half[2], half[0] * 3 / 4, 0.3) * 1.15 / math.tan(math.radians(_FOV) / 2)
+    turn, rise = (_OBLIQUE, _RAISE) if half[1] > _FLAT else (0.0, 0.0)
+    wide = half[0] * math.cos(math.radians(turn)) + half[1] * math.sin(math.radians(turn))
+    reach = max(half[2], wide * 3 / 4, 0.3) * 1.15 / math.tan(math.radians(_FOV) / 2)
+    distance = reach + half[1]
     camera = visualizer["/Cameras/default/rotated/<object>"]
     camera.set_property("fov", _FOV)
     # The camera's frame is three.js's y-up one, where (x, y, z) is (x, -z, y) in the world:
     # (0, 0, d) is at -y, looking along +y, with x to the right and z up.
-    camera.set_property("position", [0.0, 0.0, float(half[1] + reach)])
+    a, e = math.radians(turn), math.radians(rise)
+    position = [math.sin(a) * math.cos(e), math.sin(e), math.cos(a) * math.cos(e)]
+    camera.set_property("position", [float(distance * c) for c in position])
 
 
 def _overlay(overlay: bytes | str | Path) -> str:
@@ -329,39 +365,3 @@ def _overlay(overlay: bytes | str | Path) -> str:
         raise PlaybackError("overlay: accepted: a PNG image, as bytes or a file path")
     source = "data:image/png;base64," + base64.b64encode(data).decode()
     return f'<img id="exochain-overlay" alt="overlay" src="{source}">'
-
-
-_TEMPLATE = """<!DOCTYPE html>
-<html>
-<head><meta charset="utf-8"><title>{title} - exochain</title><style>
-body {{ margin: 0; }}
-#meshcat-pane {{ width: 100vw; height: 100vh; overflow: hidden; }}
-#exochain-overlay {{ position: absolute; left: 8px; bottom: 8px; max-width: 45vw;
-  max-height: 40vh; background: rgba(255, 255, 255, 0.85); pointer-events: none; }}
-</style></head>
-<body>
-<div id="meshcat-pane"></div>
-{overlay}
-<script>{main_js}</script>
-<script id="exochain-scene" type="application/json" data-frames="{frames}">{commands}</script>
-<script>
-var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
-for (const blob of JSON.parse(document.getElementById("exochain-scene").textContent)) {{
-  viewer.handle_command_bytearray(Uint8Array.from(atob(blob), (c) => c.charCodeAt(0)));
-}}
-if (window.innerWidth >= 1000) {{  // room for meshcat's controls beside the model
-  viewer.gui.open();
-  viewer.gui.__folders["Scene"].close();
-}}
-const start = /(?:^#|&)t=([0-9.eE+-]+)/.exec(location.hash);
-if (start) {{  // page.html#t=SECONDS opens paused at that playback time
-  viewer.animator.play();
-  viewer.animator.pause();
-  viewer.animator.seek(parseFloat(start[1]));
-  viewer.animator.display_progress(parseFloat(start[1]));
-}}
-window.exochainReady = true;
-</script>
-</body>
-</html>
-"""
