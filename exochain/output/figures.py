@@ -19,7 +19,7 @@ from __future__ import annotations
 import io
 import math
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Any, Protocol
 
 import numpy as np
 from matplotlib.axes import Axes
@@ -254,7 +254,7 @@ def _phase_axes(ax: Axes, run: RunLike) -> None:
             else (f": {result.phase_difference_deg:.1f} deg, R = {result.locking_value:.3f}")
         )
         # The main pair wide and pale, further pairs narrow and dashed on top: both show.
-        style = (
+        style: dict[str, Any] = (
             {"color": "black", "linewidth": 2.4, "alpha": 0.55, "zorder": 2}
             if k == 0
             else {"color": OTHER, "ls": (0, (4, 2)), "linewidth": 1.2, "zorder": 3}
@@ -349,7 +349,11 @@ def phase_plot(run: RunLike) -> PhasePlot:
     ax.set_xlim(t0, t1)
     ax.set_xlabel("time (s)")
     ax.grid(True, color="#dddddd", linewidth=0.6)
-    ax.set_title(f"{run.scenario.label}: {_summary(run)}", fontsize=7)
+    s = run.sync
+    measured = f"{s.mode.value} over {s.window[0]:.4g}-{s.window[1]:.4g} s"
+    ax.set_title(
+        f"{run.scenario.label}: {measured} (claim: {run.scenario.claim.mode.value})", fontsize=8
+    )
     png = png_bytes(figure, dpi=90.0)  # draws: the layout is final from here on
     box = ax.get_position()
     return PhasePlot(png, float(box.x0), float(box.x1), t0, t1)

@@ -48,7 +48,7 @@ from exochain.simulation.trajectory import Trajectory
 
 _MAX_KEYFRAMES = 2_000_000  # frames x nodes, about 250 MB of HTML
 _FOV = 40.0  # the camera's vertical field of view, degrees
-_OBLIQUE, _RAISE = 30.0, 12.0  # deg: the camera's turn about the vertical and its elevation
+_OBLIQUE, _RAISE = 40.0, 6.0  # deg: the camera's turn about the vertical and its elevation
 _FLAT = 0.02  # m: a chain spreading less than this sideways is seen straight in profile
 _VIEWER = Path(meshcat.__file__).parent / "viewer" / "dist"  # meshcat's VIEWER_ROOT
 _UUID1 = re.compile(r"[0-9a-f]{8}-[0-9a-f]{4}-1[0-9a-f]{3}-[0-9a-f]{4}-[0-9a-f]{12}")
@@ -214,7 +214,8 @@ def page(
         PlaybackError: Bad input (see `build_animation`), an unreadable or non-PNG overlay.
     """
     plot = overlay if isinstance(overlay, PhasePlot) else None
-    image = "" if overlay is None else _overlay(overlay.png if plot else overlay)  # type: ignore[union-attr]
+    source = overlay.png if isinstance(overlay, PhasePlot) else overlay
+    image = "" if source is None else _overlay(source)
     playback = build_animation(chain, traj, fps=fps, speed=speed)
     blobs = [base64.b64encode(umsgpack.packb(c)).decode() for c in playback.lowered(loop=loop)]
     legend = "".join(

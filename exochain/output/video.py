@@ -144,9 +144,9 @@ def write_video(
                     macro_block_size=1,
                     pixelformat="yuv420p",
                     ffmpeg_log_level="error",
-                ) as writer:
+                ) as writer:  # imageio's legacy ffmpeg writer
                     for image in images:
-                        writer.append_data(image)
+                        writer.append_data(image)  # type: ignore[attr-defined]
     except OSError as exc:
         raise OutputError(f"cannot write {target}: {exc}") from None
     return target
@@ -272,25 +272,24 @@ class _Shapes:
             return _hull(self._project(corners))
         return self._project(centre.reshape(1, 3))
 
-    def attach(self, ax: object, chain: Chain) -> None:
+    def attach(self, ax: Any, chain: Chain) -> None:
         """Add one artist per object to ``ax``, far ones first; frame the whole motion."""
         depth = [float(self.placements[0][i][1] @ self.axes[2]) for i in range(len(self.objects))]
         for i in np.argsort(depth)[::-1]:
             geom = self.objects[i]
             color = tuple(float(c) for c in geom.meshColor[:3])
             points = self._outline(0, i)
+            artist: Any
             if isinstance(geom.geometry, coal.Sphere):
                 artist = Circle(points[0], geom.geometry.radius, color=color, zorder=3)
-                ax.add_patch(artist)  # type: ignore[attr-defined]
+                ax.add_patch(artist)
             elif isinstance(geom.geometry, coal.Box):
                 artist = Polygon(points, closed=True, facecolor=color, edgecolor="#333333")
-                ax.add_patch(artist)  # type: ignore[attr-defined]
+                ax.add_patch(artist)
             elif len(points) == 2:
-                (artist,) = ax.plot(  # type: ignore[attr-defined]
-                    *points.T, color=color, linewidth=5.0, solid_capstyle="round"
-                )
+                (artist,) = ax.plot(*points.T, color=color, linewidth=5.0, solid_capstyle="round")
             else:
-                (artist,) = ax.plot(*points.T, "o", color=color)  # type: ignore[attr-defined]
+                (artist,) = ax.plot(*points.T, "o", color=color)
             self.artists.append((i, artist))
         every = np.concatenate(
             [
@@ -300,17 +299,13 @@ class _Shapes:
             ]
             or [np.zeros((1, 2))]
         )
-        ax.update_datalim(  # type: ignore[attr-defined]
-            [every.min(axis=0) - 0.1, every.max(axis=0) + 0.1]
-        )
-        ax.margins(0.0)  # type: ignore[attr-defined]
-        ax.set_aspect("equal", adjustable="datalim")  # type: ignore[attr-defined]
+        ax.update_datalim([every.min(axis=0) - 0.1, every.max(axis=0) + 0.1])
+        ax.margins(0.0)
+        ax.set_aspect("equal", adjustable="datalim")
         handles = [Patch(facecolor=colour, label=text) for colour, text in scene_legend(chain)]
-        ax.legend(  # type: ignore[attr-defined]
-            handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7
-        )
-        ax.set_xlabel("horizontal (m), depth drawn obliquely", fontsize=8)  # type: ignore[attr-defined]
-        ax.tick_params(labelsize=7)  # type: ignore[attr-defined]
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7)
+        ax.set_xlabel("horizontal (m), depth drawn obliquely", fontsize=8)
+        ax.tick_params(labelsize=7)
 
     def place(self, k: int) -> None:
         """Move every artist to frame ``k``."""
@@ -321,7 +316,7 @@ class _Shapes:
             elif isinstance(artist, Polygon):
                 artist.set_xy(points)
             else:
-                artist.set_data(*points.T)  # type: ignore[attr-defined]
+                artist.set_data(*points.T)
 
 
 def _hull(points: np.ndarray) -> np.ndarray:

@@ -10,7 +10,8 @@ For every scenario NAME, `reproduce` writes into the output folder
   coordinates, forces, energies, ``meta`` with the scenario) with the chain's URDF text and
   parameters, from which `exochain.simulation.trajectory.read_trajectory` (``exochain play``)
   rebuilds the chain;
-- ``NAME.html``: a self-contained meshcat playback with the phase difference as overlay;
+- ``NAME.html``: a self-contained meshcat playback titled by the figure, with the phase
+  difference and a time cursor under the model (`ScenarioRun.page`);
 
 and ``summary.json``, the table's rows. A scenario's files are computed first, then written
 together (`exochain._io.write_files`: each to a temporary, renamed in the order npz, png, html,
@@ -31,7 +32,7 @@ from typing import Any
 from exochain._io import json_bytes, jsonable, make_folder, write_files
 from exochain.errors import ExochainError, ScenarioError
 from exochain.output import playback
-from exochain.output.figures import phase_png, scenario_png
+from exochain.output.figures import scenario_png
 from exochain.scenarios.scenario import available_scenarios, load_scenario
 from exochain.scenarios.scenario_run import ScenarioRun, run_scenario
 
@@ -204,7 +205,7 @@ def _reproduce_one(name: str, folder: Path, *, html: bool, fps: float) -> Row:
     png = scenario_png(run)
     files = {f"{name}.npz": npz_bytes(run), f"{name}.png": png}
     if html:
-        text = playback.page(run.chain, run.trajectory, fps=fps, overlay=phase_png(run))
+        text = run.page(fps=fps)
         files[f"{name}.html"] = text.encode("utf-8")
     files[f"{name}.json"] = json_bytes(record(run))
     write_files(folder, files)

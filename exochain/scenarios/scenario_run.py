@@ -21,6 +21,8 @@ from exochain.chain import Chain
 from exochain.errors import ExochainError, ScenarioError
 from exochain.forces import Relay, Spring, ViscousDamping
 from exochain.models.loading import load_model
+from exochain.output import notebook, playback, video
+from exochain.output.figures import phase_plot, phase_series
 from exochain.scenarios.scenario import Scenario, load_scenario
 from exochain.simulation.api import simulate
 from exochain.simulation.trajectory import Trajectory
@@ -62,6 +64,39 @@ class ScenarioRun:
         q, v = self.trajectory.q_paper, self.trajectory.v_paper
         assert q is not None and v is not None
         return np.asarray(q[:, i]), np.asarray(v[:, i])
+
+    @property
+    def title(self) -> str:
+        """The run's title on pages and videos: figure, scenario, model and what it shows."""
+        s = self.scenario
+        return f"{s.label} ({s.name}, {s.model}): {s.title}"
+
+    def page(self, *, fps: float = 20.0, speed: float = 1.0) -> str:
+        """The playback page with the phase plot and its cursor (`exochain.output.playback`)."""
+        return playback.page(
+            self.chain,
+            self.trajectory,
+            fps=fps,
+            speed=speed,
+            overlay=phase_plot(self),
+            title=self.title,
+        )
+
+    def show(self, *, fps: float = 20.0, speed: float = 1.0) -> notebook.InlinePlayback:
+        """The playback page for a notebook cell (`exochain.output.notebook.InlinePlayback`)."""
+        return notebook.InlinePlayback(self.page(fps=fps, speed=speed))
+
+    def to_video(self, path: str | Path, *, fps: float = 20.0, speed: float = 1.0) -> Path:
+        """Write an MP4 or GIF of the run with its pair's phase difference (see `video`)."""
+        pair = self.scenario.pair
+        trace = video.PhaseTrace(
+            np.asarray(self.trajectory.t),
+            phase_series(self, pair, self.sync),
+            f"{pair[0]} - {pair[1]} (bands: in-/anti-phase +-20 deg)",
+        )
+        return video.write_video(
+            self.chain, self.trajectory, path, fps=fps, speed=speed, phase=trace, title=self.title
+        )
 
 
 def load_chain(scenario: Scenario) -> Chain:

@@ -12,6 +12,7 @@ import csv
 import io
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -74,17 +75,17 @@ def axis_label(result: SweepResult, axis: Axis) -> str:
     return f"{' = '.join(names)}: {meaning}{where} ({unit})"
 
 
-def _grid_ticks(ax_axis: object, axis: Axis) -> None:
+def _grid_ticks(ax_axis: Any, axis: Axis) -> None:
     """Tick the grid values themselves (at most about 7 of them), nothing outside the grid."""
     from matplotlib.ticker import FixedLocator, NullLocator
 
     values = np.array(axis.values)
     step = max(1, math.ceil(len(values) / 7))
-    ticks = values[::step]
-    ax_axis.set_major_locator(FixedLocator(ticks))  # type: ignore[attr-defined]
-    ax_axis.set_minor_locator(NullLocator())  # type: ignore[attr-defined]
+    ticks = [float(v) for v in values[::step]]
+    ax_axis.set_major_locator(FixedLocator(ticks))
+    ax_axis.set_minor_locator(NullLocator())
     labels = [f"{v:.0f}" if abs(v) >= 1e3 else f"{v:.3g}" for v in ticks]  # 3162, not 3.16e+03
-    ax_axis.set_ticklabels(labels)  # type: ignore[attr-defined]
+    ax_axis.set_ticklabels(labels)
 
 
 def heatmap_png(result: SweepResult) -> bytes:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import shutil
 import subprocess
@@ -14,10 +15,13 @@ from PIL import Image
 
 import exochain
 from exochain.output.playback import to_html
+from exochain.scenarios.scenario import load_scenario
+from exochain.scenarios.scenario_run import run_scenario
 from tests.output.test_playback import human_path, swing
 
 SIZE = (800, 600)
 SCENE = np.s_[:, :540]  # the 3D pane left of meshcat's control panel (245 px at the right)
+PANEL = round(min(0.34 * SIZE[1], 240))  # the height of the page's panel under the 3D view (CSS)
 
 
 def chromium() -> str:
@@ -82,9 +86,11 @@ def test_model1_is_drawn_in_colour_and_moves(tmp_path: Path) -> None:
         [f"{url}#t=0.25", f"{url}#t=1.0", f"{without_model(page, chain).as_uri()}#t=0.25"], tmp_path
     )
     drawn = changed(early, empty)
-    assert drawn.mean() > 0.02, "the model is not drawn"
+    # The 3D view is the window less the panel under it (PANEL px): a third less height.
+    assert drawn.mean() > 0.01, "the model is not drawn"
     rows, cols = np.nonzero(drawn)
-    assert np.ptp(rows) > 0.4 * SIZE[1], "the hanging legs should fill the profile view's height"
+    view = SIZE[1] - PANEL
+    assert np.ptp(rows) > 0.4 * view, "the hanging legs should fill the profile view's height"
     assert np.ptp(rows) > np.ptp(cols), "a profile view of hanging legs is taller than wide"
     pane = early[SCENE]
     r, g, b = pane[..., 0], pane[..., 1], pane[..., 2]
@@ -101,3 +107,43 @@ def test_human_meshes_are_drawn_in_their_colours(tmp_path: Path) -> None:
     for channel, name in enumerate(("red", "green", "blue")):
         others = np.delete(pane, channel, axis=-1).max(axis=-1)
         assert np.sum((pane[..., channel] > 100) & (others < 40)) > 1500, f"no {name} meshes"
+
+
+def test_a_reproduced_page_has_a_cursor_on_the_clock_a_legend_and_a_clear_model(
+    tmp_path: Path,
+) -> None:
+    """The page of a scenario run (as reproduce and play write it) at 800 x 600, at two times.
+
+    The 3D view sits above the panel: the model is drawn in the view only (nothing of the
+    panel changes when it is hidden), the red cursor moves right over the phase plot with the
+    time, and the legend's swatches show the legs' colours.
+    """
+    scenario = dataclasses.replace(load_scenario("fig2"), t_end=10.0)
+    run = run_scenario(scenario)
+    page = tmp_path / "fig2.html"
+    page.write_text(run.page(fps=10.0), encoding="utf-8")
+    url = page.as_uri()
+    early, late, empty = shoot(
+        [f"{url}#t=1", f"{url}#t=8", f"{without_model(page, run.chain).as_uri()}#t=1"], tmp_path
+    )
+    panel_top = SIZE[1] - PANEL
+    drawn = np.abs(early - empty).max(axis=-1) > 40
+    rows, _ = np.nonzero(drawn)
+    assert drawn.mean() > 0.01, "the model is not drawn"
+    assert rows.max() < panel_top - 2, "the model reaches into the panel"
+    assert not drawn[panel_top:].any(), "the panel changed with the model: it covers it"
+
+    def cursor(shot: np.ndarray) -> float:
+        strip = shot[panel_top:, :540]
+        red = (strip[..., 0] > 190) & (strip[..., 1] < 40) & (strip[..., 2] < 40)
+        columns = np.nonzero(red.sum(axis=0) > 40)[0]  # a vertical line, not a red dot
+        assert columns.size, "no cursor"
+        return float(columns.mean())
+
+    at_1, at_8 = cursor(early), cursor(late)
+    assert at_8 - at_1 > 150, (at_1, at_8)  # 7 of the plot's 10 s to the right
+    side = early[panel_top:, 540:]
+    r, g, b = side[..., 0], side[..., 1], side[..., 2]
+    assert np.sum((b > r + 60) & (b > g + 20)) > 50, "no blue swatch in the legend"
+    assert np.sum((r > 200) & (g > 90) & (g < 160) & (b < 60)) > 50, "no orange swatch"
+    assert "<title>Fig. 2 (fig2, model1): " in page.read_text(encoding="utf-8")[:600]

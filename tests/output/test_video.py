@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 from pathlib import Path
 
@@ -55,7 +56,7 @@ def test_the_cursor_follows_the_time(chain: exochain.Chain, tmp_path: Path) -> N
     panel = frames[:, 420:, :, :].astype(int)  # the phase panel, below the chain
     red = (panel[..., 0] > 170) & (panel[..., 1] < 70) & (panel[..., 2] < 70)
     columns = [float(np.nonzero(r.any(axis=0))[0].mean()) for r in red]
-    assert all(b > a + 10 for a, b in zip(columns, columns[1:], strict=False)), columns
+    assert all(b > a + 10 for a, b in itertools.pairwise(columns)), columns
 
 
 def test_the_default_trace_pairs_the_legs(chain: exochain.Chain) -> None:

@@ -1,7 +1,9 @@
-"""``exochain play``: play a scenario or a trajectory ``.npz`` in a browser (a page or a server).
+"""``exochain play``: play a scenario or a trajectory ``.npz`` in a browser, or write a video.
 
 An ``.npz`` is read as data (`exochain.simulation.trajectory.read_trajectory`): its chain is
-rebuilt from the URDF text it carries, nothing it names is loaded or run.
+rebuilt from the URDF text it carries, nothing it names is run. One that ``reproduce`` wrote
+names its builtin scenario in ``meta``: its record is measured as that scenario's (nothing is
+simulated), so that its page has the same title, phase plot and cursor as ``reproduce``'s.
 """
 
 from __future__ import annotations
@@ -9,10 +11,13 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from exochain._io import output_path
-from exochain.output import playback, server
-from exochain.scenarios.scenario_run import run_scenario
-from exochain.simulation.trajectory import read_trajectory
+from exochain._io import output_path, write_text
+from exochain.chain import Chain
+from exochain.errors import ExochainError
+from exochain.output import playback, server, video
+from exochain.scenarios.scenario import available_scenarios, load_scenario
+from exochain.scenarios.scenario_run import ScenarioRun, measure, run_scenario
+from exochain.simulation.trajectory import Trajectory, read_trajectory
 
 NAME = "play"
 HELP = "play a scenario or a trajectory .npz (of reproduce or run) in a browser"
@@ -27,27 +32,52 @@ def configure(parser: argparse.ArgumentParser) -> None:
     where = parser.add_mutually_exclusive_group()
     where.add_argument("--html", metavar="OUT.html", help="write a page (default: ./NAME.html)")
     where.add_argument("--serve", action="store_true", help="serve on localhost until Ctrl-C")
+    where.add_argument(
+        "--mp4", metavar="OUT.mp4", help="write an H.264 video: the chain over its phase plot"
+    )
+    where.add_argument("--gif", metavar="OUT.gif", help="write the same video as an animated GIF")
     parser.add_argument("--fps", type=float, default=30.0, help="frame rate (30)")
     parser.add_argument("--speed", type=float, default=1.0, help="simulation seconds per second")
     parser.add_argument("--port", type=int, help="web port of --serve (default: the first free)")
     parser.add_argument("--open", action="store_true", help="open a browser (with --serve)")
 
 
+def _source(source: str) -> tuple[Chain, Trajectory, str, ScenarioRun | None]:
+    """The chain, trajectory, name and (for a scenario or reproduce's npz) the scenario run."""
+    if not source.endswith(".npz"):
+        ran = run_scenario(source)
+        return ran.chain, ran.trajectory, ran.scenario.name, ran
+    chain, traj = read_trajectory(source)
+    name = traj.meta.get("scenario") if isinstance(traj.meta, dict) else None
+    run: ScenarioRun | None = None
+    if isinstance(name, str) and name in available_scenarios():
+        try:
+            run = measure(load_scenario(name), chain, traj)
+        except ExochainError:  # another chain or record under that name: play it as data
+            run = None
+    return chain, traj, Path(source).stem, run
+
+
 def handle(args: argparse.Namespace) -> int:
-    """Read the ``.npz`` or run the scenario; write its page or serve it."""
-    source = str(args.source)
-    if source.endswith(".npz"):
-        chain, traj = read_trajectory(source)
-        name = Path(source).stem
-    else:
-        run = run_scenario(source)
-        chain, traj, name = run.chain, run.trajectory, run.scenario.name
+    """Read the ``.npz`` or run the scenario; write its page or video, or serve it."""
+    chain, traj, name, run = _source(str(args.source))
     if args.serve:
         server.serve(
             chain, traj, port=args.port, fps=args.fps, speed=args.speed, open_browser=args.open
         )
         return 0
+    movie = args.mp4 or args.gif
+    if movie:
+        if run is not None:
+            path = run.to_video(movie, fps=args.fps, speed=args.speed)
+        else:
+            path = video.write_video(chain, traj, movie, fps=args.fps, speed=args.speed)
+        print(f"wrote {path}")
+        return 0
     target = args.html or output_path(".", f"{name}.html")  # the default: a plain name, here
-    path = playback.to_html(chain, traj, target, fps=args.fps, speed=args.speed)
+    if run is not None:
+        path = write_text(target, run.page(fps=args.fps, speed=args.speed))
+    else:
+        path = playback.to_html(chain, traj, target, fps=args.fps, speed=args.speed)
     print(f"wrote {path}")
     return 0
