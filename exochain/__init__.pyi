@@ -33,6 +33,8 @@ from .forces import (
 )
 from .models import BUILTIN_MODELS, example_robot_data_robots
 from .models.loading import load_model
+from .output.notebook import InlinePlayback, show
+from .output.video import write_video
 from .scenarios.scenario import Scenario, available_scenarios, load_scenario
 from .scenarios.scenario_run import ScenarioRun, run_scenario
 from .simulation import INTEGRATORS, Integrator, SimulationOptions, simulate, simulate_batch
@@ -49,6 +51,7 @@ __all__ = [
     "ExochainError",
     "ExoskeletonSpec",
     "Force",
+    "InlinePlayback",
     "Integrator",
     "MatrixForm",
     "Mode",
@@ -88,6 +91,8 @@ __all__ = [
     "model_forces",
     "normal_modes",
     "run_scenario",
+    "show",
     "simulate",
     "simulate_batch",
+    "write_video",
 ]

@@ -8,6 +8,7 @@ import json
 import re
 from pathlib import Path
 
+import imageio.v3 as iio
 import numpy as np
 import pytest
 
@@ -163,6 +164,31 @@ def test_play_an_npz_and_a_scenario_file(reproduced: tuple[Path, str, str], tmp_
     code, _, err = run_main(["play", str(short), "--html", str(tmp_path / "s.html"), "--fps", "5"])
     assert code == 0, err
     assert 'data-frames="61"' in (tmp_path / "s.html").read_text()
+
+
+def test_play_of_a_reproduced_npz_writes_reproduce_s_own_page(
+    reproduced: tuple[Path, str, str], tmp_path: Path
+) -> None:
+    """Title, phase plot and cursor: the npz names its scenario, whose record it measures."""
+    out, _, _ = reproduced
+    page = tmp_path / "fig4.html"
+    assert run_main(["play", str(out / "fig4.npz"), "--html", str(page), "--fps", "20"])[0] == 0
+    text = page.read_text(encoding="utf-8")
+    assert text == (out / "fig4.html").read_text(encoding="utf-8")  # reproduce's fps is 20
+    assert "<title>Fig. 4 (fig4, model1): " in text and 'id="exochain-cursor"' in text
+
+
+def test_play_writes_a_video(reproduced: tuple[Path, str, str], tmp_path: Path) -> None:
+    out, _, _ = reproduced
+    gif = tmp_path / "fig4.gif"
+    code, stdout, err = run_main(["play", str(out / "fig4.npz"), "--gif", str(gif), "--fps", "1"])
+    assert code == 0 and f"wrote {gif}" in stdout, err
+    frames = iio.imread(gif)
+    assert frames.shape == (41, 600, 800, 3)  # 40 s at 1 fps
+    assert np.any(frames[20] != frames[0])
+    code, _, err = run_main(["play", str(out / "fig4.npz"), "--mp4", str(tmp_path / "x.gif")])
+    assert code == 1 and err.endswith("accepted: a file name ending in .mp4\n")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fig4.gif"]
 
 
 def test_play_serve_hands_the_chain_to_meshcat(

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from exochain._io import output_path, write_text
 from exochain.chain import Chain
-from exochain.errors import ExochainError
+from exochain.errors import ExochainError, PlaybackError
 from exochain.output import playback, server, video
 from exochain.scenarios.scenario import available_scenarios, load_scenario
 from exochain.scenarios.scenario_run import ScenarioRun, measure, run_scenario
@@ -67,6 +67,10 @@ def handle(args: argparse.Namespace) -> int:
         )
         return 0
     movie = args.mp4 or args.gif
+    suffix = ".mp4" if args.mp4 else ".gif"
+    if movie and not str(movie).lower().endswith(suffix):
+        option = suffix.replace(".", "--")
+        raise PlaybackError(f"{option} {movie!r}: accepted: a file name ending in {suffix}")
     if movie:
         if run is not None:
             path = run.to_video(movie, fps=args.fps, speed=args.speed)
