@@ -37,7 +37,7 @@ _SYNC_BAND = 10.0  # deg, exochain.analysis.sync's default sync band
 _IN, _ANTI, _SYNC = "#3060c0", "#c03060", "#f0b000"
 CAPTION = (
     "Bands: +-20 deg around in-phase (0) and anti-phase (+-180), the classification tolerance; "
-    "yellow: +-10 deg around the final mean, the sync band. Time to sync: from t = 0 until the "
+    "hatched: +-10 deg around the final mean, the sync band. Time to sync: from t = 0 until the "
     "one-period mean of the phase\ndifference stays in the sync band. R (locking value) = "
     "|mean of exp(i Δφ)| over the analysis window: 1 = a fixed phase difference, 0 = none. "
     "Δφ is quoted in (-180, 180] deg; c) draws it unwrapped."
@@ -299,6 +299,8 @@ def _summary(run: RunLike) -> str:
         parts.append(f"Δφ = {s.phase_difference_deg:.1f} deg, R = {s.locking_value:.3f}")
     if s.time_to_sync_s is not None:
         parts.append(f"sync after {s.time_to_sync_s:.1f} s")
+    elif not math.isnan(s.phase_difference_deg) and s.mode is not SyncMode.NOT_SYNCHRONIZED:
+        parts.append(f"no time to sync: outside +-{_SYNC_BAND:g} deg of its mean at the end")
     verdict = "agrees" if run.agrees else "DISAGREES"
     measured = f"measured over {w0:.4g}-{w1:.4g} s: {'; '.join(parts)}"
     return f"{measured} (claim: {run.scenario.claim.mode.value}, {verdict})"
