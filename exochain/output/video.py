@@ -28,6 +28,7 @@ import pinocchio as pin
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Patch, Polygon
+from matplotlib.ticker import MultipleLocator
 from scipy.spatial import ConvexHull
 
 from exochain._io import atomic_path
@@ -203,10 +204,12 @@ class _Frames:
             ax.set_xlabel("time (s)")
             ax.set_ylabel("phase difference\n(deg)", fontsize=8)
             ax.grid(True, color="#dddddd", linewidth=0.6)
-            ax.legend(
-                loc="upper right",
+            ax.yaxis.set_major_locator(MultipleLocator(90.0))
+            ax.legend(  # beside the plot, never over the curve
+                loc="upper left",
+                bbox_to_anchor=(1.01, 1.0),
                 fontsize=7,
-                title="bands: in-/anti-phase +-20 deg",
+                title="bands: in-/anti-\nphase +-20 deg",
                 title_fontsize=7,
             )
             self.cursor = ax.axvline(float(times[0]), color="#d00000", linewidth=1.5)

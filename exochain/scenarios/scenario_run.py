@@ -92,7 +92,7 @@ class ScenarioRun:
         trace = video.PhaseTrace(
             np.asarray(self.trajectory.t),
             phase_series(self, pair, self.sync),
-            f"{pair[0]} - {pair[1]} (bands: in-/anti-phase +-20 deg)",
+            f"{pair[0]} - {pair[1]}",
         )
         return video.write_video(
             self.chain, self.trajectory, path, fps=fps, speed=speed, phase=trace, title=self.title
