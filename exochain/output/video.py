@@ -10,8 +10,10 @@ Below it, a phase difference over the whole record with a cursor at the frame's 
 
 Frames are the playback's (`exochain.output.playback.resample`): frame ``k`` shows simulation
 time ``t[0] + k * speed / fps``, so the default plays in real time. MP4 is H.264 through the
-ffmpeg that the ``imageio-ffmpeg`` wheel ships; GIF is written by Pillow. The file is written
-to a temporary beside ``path`` and renamed onto it when complete (`exochain._io.atomic_path`).
+ffmpeg that the ``imageio-ffmpeg`` wheel ships, streamed frame by frame; GIF is written by
+Pillow, which holds every frame (one byte a pixel), so a GIF is bounded more tightly. The file
+is written to a temporary beside ``path`` and renamed onto it when complete
+(`exochain._io.atomic_path`).
 """
 
 from __future__ import annotations
@@ -21,14 +23,14 @@ from pathlib import Path
 from typing import Any
 
 import coal
-import imageio.v2 as iio2
-import imageio.v3 as iio
+import imageio_ffmpeg
 import numpy as np
 import pinocchio as pin
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, Patch, Polygon
 from matplotlib.ticker import MultipleLocator
+from PIL import Image
 from scipy.spatial import ConvexHull
 
 from exochain._io import atomic_path
@@ -41,7 +43,8 @@ from exochain.simulation.trajectory import Trajectory
 
 FORMATS = (".mp4", ".gif")
 _OBLIQUE = np.array([0.6, 0.3])  # screen shift per metre of depth along the profile normal
-_MAX_PIXELS = 2_000_000_000  # frames x pixels, about 6 GB of raw frames
+_MAX_PIXELS = 10_000_000_000  # frames x pixels of an MP4 (streamed): 20 000 frames of 800x600
+_MAX_GIF_PIXELS = 400_000_000  # frames x pixels of a GIF (in memory, 1 byte a pixel): 400 MB
 
 
 @dataclass(frozen=True)
@@ -125,32 +128,58 @@ def write_video(
     width, height = _size(size)
     fps, speed = check_timing(fps=fps, speed=speed)
     times, q = resample(chain, traj, fps, speed)
-    if len(times) * width * height > _MAX_PIXELS:
-        raise PlaybackError(f"{len(times)} frames of {width}x{height}: lower fps or raise speed")
+    gif = target.suffix.lower() == ".gif"
+    if len(times) * width * height > (_MAX_GIF_PIXELS if gif else _MAX_PIXELS):
+        limit = "a GIF is held in memory: at most 400 M pixels; " if gif else ""
+        raise PlaybackError(
+            f"{len(times)} frames of {width}x{height}: {limit}lower fps, raise speed"
+            + (" or write an MP4" if gif else "")
+        )
     if phase is None:
         phase = default_trace(chain, traj)
     frames = _Frames(chain, q, times, phase, title or chain.name, (width, height))
-    images = [frames.draw(k) for k in range(len(times))]
     try:
         with atomic_path(target) as temporary:
             if target.suffix.lower() == ".gif":
-                # GIF delays are whole hundredths of a second; Pillow takes milliseconds.
-                iio.imwrite(temporary, images, extension=".gif", duration=1000.0 / fps, loop=0)
+                _write_gif(temporary, frames, len(times), fps)
             else:
-                with iio2.get_writer(
-                    temporary,
-                    format="FFMPEG",
-                    fps=fps,
-                    codec="libx264",
-                    macro_block_size=1,
-                    pixelformat="yuv420p",
-                    ffmpeg_log_level="error",
-                ) as writer:  # imageio's legacy ffmpeg writer
-                    for image in images:
-                        writer.append_data(image)  # type: ignore[attr-defined]
+                _write_mp4(temporary, frames, len(times), fps, (width, height))
     except OSError as exc:
         raise OutputError(f"cannot write {target}: {exc}") from None
     return target
+
+
+def _write_mp4(path: Path, frames: _Frames, n: int, fps: float, size: tuple[int, int]) -> None:
+    """Stream the frames, as drawn, into ffmpeg's H.264 encoder (memory: one frame)."""
+    writer = imageio_ffmpeg.write_frames(
+        str(path),
+        size,
+        fps=fps,
+        codec="libx264",
+        pix_fmt_out="yuv420p",
+        macro_block_size=1,  # the size is even already: no rescaling
+        ffmpeg_log_level="error",
+        output_params=["-f", "mp4"],  # the temporary's suffix is .part.mp4 already; be explicit
+    )
+    writer.send(None)  # start ffmpeg
+    try:
+        for k in range(n):
+            writer.send(np.ascontiguousarray(frames.draw(k)))
+    finally:
+        writer.close()
+
+
+def _write_gif(path: Path, frames: _Frames, n: int, fps: float) -> None:
+    """Write the frames with Pillow, each mapped onto the first frame's 256-colour palette.
+
+    GIF delays are whole hundredths of a second (Pillow takes milliseconds and rounds).
+    """
+    first = Image.fromarray(frames.draw(0)).quantize(colors=256, dither=Image.Dither.NONE)
+    rest = [
+        Image.fromarray(frames.draw(k)).quantize(palette=first, dither=Image.Dither.NONE)
+        for k in range(1, n)
+    ]
+    first.save(path, format="GIF", save_all=True, append_images=rest, duration=1000.0 / fps, loop=0)
 
 
 def _size(size: object) -> tuple[int, int]:
