@@ -87,7 +87,7 @@ def test_bad_input_is_refused_before_any_work(chain: exochain.Chain, tmp_path: P
     with pytest.raises(PlaybackError, match="does not match"):
         write_video(exochain.load_model("model2"), traj, tmp_path / "run.mp4")
     long = swing(chain, duration=10.0)  # 1201 frames of 800x600 at 120 fps: 576 M pixels
-    with pytest.raises(PlaybackError, match="a GIF is held in memory.*or write an MP4"):
+    with pytest.raises(PlaybackError, match=r"a GIF is held in memory.*or write an MP4"):
         write_video(chain, long, tmp_path / "run.gif", fps=120)
     with pytest.raises(OutputError):
         write_video(chain, traj, tmp_path / "missing" / "run.mp4", fps=2)

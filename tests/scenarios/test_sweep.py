@@ -16,8 +16,8 @@ import pytest
 from exochain.cli import main
 from exochain.scenarios.scenario import Scenario, ScenarioError, load_scenario
 from exochain.scenarios.scenario_run import run_scenario
-from exochain.scenarios.sweep import MODES, Axis, parse_axis, resolve, sweep
-from exochain.scenarios.sweep_files import save
+from exochain.scenarios.sweep import MODES, Axis, SweepResult, parse_axis, resolve, sweep
+from exochain.scenarios.sweep_files import axis_label, heatmap_png, save
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 
@@ -208,3 +208,35 @@ def test_example_prints_the_boundary(tmp_path: Path, capsys: pytest.CaptureFixtu
     assert "       10 |                       0.3 |                        300" in out
     assert "    1e+04 |                       300 |                          -" in out
     assert (tmp_path / "fig3-sweep-c_x-k0.png").is_file()
+
+
+@pytest.mark.parametrize(
+    ("spec", "label"),
+    [
+        ("phi1=-0.2,0.2", "phi1(0): initial value (rad)"),
+        ("x=0,0.1", "x(0): initial value (m)"),
+        ("v0.phi2=0,1", "phi2'(0): initial rate (rad/s)"),
+        ("k0=1,3", "k0: damping on x (N s/m)"),
+        ("c_x=10,100", "c_x: stiffness on x (N/m)"),
+        ("E1+E2=0.5,1", "E1 = E2: relay moment on phi1, phi2 (N m)"),
+        ("damping.phi1=1,2", "damping.phi1: damping on phi1 (N m s/rad)"),
+    ],
+)
+def test_axis_labels_name_the_entry_and_its_unit(fig3: Scenario, spec: str, label: str) -> None:
+    axis = parse_axis(fig3, spec)
+    modes = np.full((1, len(axis.values)), "in-phase")
+    nan = np.full(modes.shape, np.nan)
+    result = SweepResult(
+        scenario=fig3,
+        x=axis,
+        y=None,
+        modes=modes,
+        phase_difference_deg=nan,
+        locking_value=nan,
+        time_to_sync_s=nan,
+        t_end=1.0,
+        dt=fig3.dt,
+        integrator=fig3.integrator,
+    )
+    assert axis_label(result, axis) == label
+    assert heatmap_png(result).startswith(b"\x89PNG")
