@@ -4,7 +4,11 @@ The public API, imported on first use (`lazy_loader` reads this stub): ``import 
 the command line start without loading Pinocchio, matplotlib or meshcat until they are needed.
 """
 
+from .analysis.continuation import Bifurcation, Branch, continue_orbit
+from .analysis.floquet import Floquet, finite_difference_monodromy, floquet
+from .analysis.flow import Flow
 from .analysis.modes import Mode, ModeAnalysis, normal_modes
+from .analysis.orbits import PeriodicOrbit, find_orbit
 from .analysis.sync import SyncMode, SyncResult, analyze
 from .chain import Chain
 from .coordinates import PaperCoordinates
@@ -16,6 +20,7 @@ from .errors import (
     CoordinatesError,
     ExochainError,
     ModelError,
+    OrbitError,
     OutputError,
     ParameterError,
     PlaybackError,
@@ -37,6 +42,7 @@ from .output.notebook import InlinePlayback, show
 from .output.video import write_video
 from .scenarios.scenario import Scenario, available_scenarios, load_scenario
 from .scenarios.scenario_run import ScenarioRun, run_scenario
+from .scenarios.stability import Stability, analyze_orbit
 from .simulation import INTEGRATORS, Integrator, SimulationOptions, simulate, simulate_batch
 from .simulation.trajectory import Trajectory
 
@@ -45,11 +51,15 @@ __version__: str
 __all__ = [
     "BUILTIN_MODELS",
     "INTEGRATORS",
+    "Bifurcation",
+    "Branch",
     "Chain",
     "ClosedForm",
     "CoordinatesError",
     "ExochainError",
     "ExoskeletonSpec",
+    "Floquet",
+    "Flow",
     "Force",
     "InlinePlayback",
     "Integrator",
@@ -57,10 +67,12 @@ __all__ = [
     "Mode",
     "ModeAnalysis",
     "ModelError",
+    "OrbitError",
     "OutputError",
     "PaperCoordinates",
     "ParameterError",
     "Passive",
+    "PeriodicOrbit",
     "PlaybackError",
     "Relay",
     "Scenario",
@@ -70,6 +82,7 @@ __all__ = [
     "SimulationDiverged",
     "SimulationOptions",
     "Spring",
+    "Stability",
     "Strap",
     "SyncMode",
     "SyncResult",
@@ -78,11 +91,16 @@ __all__ = [
     "ViscousDamping",
     "__version__",
     "analyze",
+    "analyze_orbit",
     "available_scenarios",
     "bias",
     "closed_form",
+    "continue_orbit",
     "coriolis_matrix",
     "example_robot_data_robots",
+    "find_orbit",
+    "finite_difference_monodromy",
+    "floquet",
     "gravity",
     "load_model",
     "load_scenario",

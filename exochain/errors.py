@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import difflib
+from collections.abc import Iterable
+
 
 class ExochainError(Exception):
     """Base class of every error exochain raises on purpose.
@@ -40,3 +43,17 @@ class OutputError(ExochainError):
 
 class LimitError(ExochainError):
     """Work that cannot fit (memory) was refused before it allocated; the message says how much."""
+
+
+class OrbitError(ExochainError):
+    """A periodic orbit cannot be found or followed (no convergence, no return, sliding)."""
+
+
+def did_you_mean(word: str, choices: Iterable[str]) -> str:
+    """``"; did you mean 'X'?"`` for the choice closest to a misspelt ``word``, or ``""``.
+
+    For the end of an error message that lists what is accepted (`difflib`'s ratio >= 0.6).
+    """
+    scored = [(difflib.SequenceMatcher(None, str(word), str(c)).ratio(), str(c)) for c in choices]
+    best = max(scored, key=lambda pair: pair[0], default=(0.0, ""))  # the first of equals
+    return f"; did you mean {best[1]!r}?" if best[0] >= 0.6 else ""

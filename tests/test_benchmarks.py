@@ -26,6 +26,8 @@ def test_quick_benchmark_run_writes_its_report(tmp_path: Path, capsys) -> None:
             for what, value in agreement.items():
                 if "diff" in what:
                     assert value < 1e-10, what
+    for entry in report["results"]["batch"]:  # the floor of the batch rows
+        assert entry["rows"]["exochain compiled kernel alone (arrays reused)"]["median"] > 0
     for entry in report["results"]["paper"]:
         assert entry["sympy + scipy DOP853 at rtol 1e-9, max error vs reference"] < 1e-7
     rows = sorted((row["target"].split()[1], row["model"]) for row in report["targets"])
@@ -37,3 +39,18 @@ def test_quick_benchmark_run_writes_its_report(tmp_path: Path, capsys) -> None:
     ]
     assert rows == expected
     assert "| target | model | ratio | met |" in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_quick_stability_benchmark_writes_its_report(tmp_path: Path, capsys) -> None:
+    from benchmarks import stability
+
+    out = tmp_path / "stability.json"
+    assert stability.main(["--quick", "--out", str(out)]) == 0
+    report = json.loads(out.read_text())
+    rows = report["results"]
+    assert len(rows) == 3
+    continuation = rows["continuation over 5 values of k0 (in-phase)"]
+    assert continuation["orbits"] >= 5
+    assert [b["kind"] for b in continuation["bifurcations"]] == ["torus"]
+    assert "| section | wall s | cpu s |" in capsys.readouterr().out

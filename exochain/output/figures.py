@@ -27,7 +27,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.ticker import MultipleLocator
 
-from exochain.analysis.phase import hilbert_phase, marker_phase, phase_difference, state_phase
+from exochain.analysis.phase import PHASES, phase_difference
 from exochain.analysis.sync import SyncMode, SyncResult
 from exochain.simulation.trajectory import Trajectory
 
@@ -73,7 +73,7 @@ class ScenarioLike(Protocol):
 
     @property
     def method(self) -> str:
-        """The phase method: ``state``, ``marker`` or ``hilbert``."""
+        """The phase method: a name of `exochain.analysis.phase.PHASES`."""
         ...
 
     @property
@@ -186,7 +186,7 @@ def unwrapped(dphi: np.ndarray, window: np.ndarray, mean_deg: float) -> np.ndarr
 def phase_series(run: RunLike, pair: tuple[str, str], result: SyncResult) -> np.ndarray:
     """Phase difference of a pair over the record, deg, unwrapped (see `unwrapped`), (n_t,).
 
-    Uses the scenario's phase method (``state``, ``marker`` or ``hilbert``); NaN where the
+    Uses the scenario's phase method (`exochain.analysis.phase.PHASES`); NaN where the
     method leaves the phase undefined. ``result`` is the pair's `SyncResult`: the curve ends
     at its mean phase difference.
     """
@@ -194,12 +194,7 @@ def phase_series(run: RunLike, pair: tuple[str, str], result: SyncResult) -> np.
     phases = []
     for name in pair:
         q, v = run.series(name)
-        if run.scenario.method == "state":
-            phases.append(state_phase(t, q, v))
-        elif run.scenario.method == "marker":
-            phases.append(marker_phase(t, q))
-        else:
-            phases.append(hilbert_phase(t, q))
+        phases.append(PHASES[run.scenario.method](t, q, v, trim=0.1))
     w0, w1 = result.window
     return unwrapped(phase_difference(*phases), (t >= w0) & (t <= w1), result.phase_difference_deg)
 

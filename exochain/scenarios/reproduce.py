@@ -13,7 +13,8 @@ For every scenario NAME, `reproduce` writes into the output folder
 - ``NAME.html``: a self-contained meshcat playback titled by the figure, with the phase
   difference and a time cursor under the model (`ScenarioRun.page`);
 
-and ``summary.json``, the table's rows. A scenario's files are computed first, then written
+and ``summary.json``, the table's rows, and ``summary.md``, the table (`format_table`) as
+``exochain reproduce`` prints it. A scenario's files are computed first, then written
 together (`exochain._io.write_files`: each to a temporary, renamed in the order npz, png, html,
 json), ``summary.json`` after every scenario's: a failure leaves the files of the scenarios
 before it, complete, and nothing of its own; a kill leaves no half-written file, and the next
@@ -30,7 +31,8 @@ from pathlib import Path
 from typing import Any
 
 from exochain._io import json_bytes, jsonable, make_folder, write_files
-from exochain.errors import ExochainError, ScenarioError
+from exochain.errors import ExochainError, ScenarioError, did_you_mean
+from exochain.forces.relay import AT_REST
 from exochain.output import playback
 from exochain.output.figures import scenario_png
 from exochain.scenarios.scenario import available_scenarios, load_scenario
@@ -46,6 +48,8 @@ SUMMARY_KEYS = (
     "locking_value",
     "time_to_sync_s",
     "agrees",
+    "g",
+    "relay_at_rest",
 )
 
 
@@ -64,6 +68,8 @@ class Row:
         locking_value: The locking value R (None if decayed).
         time_to_sync_s: The time to synchronization, s (None if not synchronized at the end).
         agrees: Whether every part of the claim holds.
+        g: Gravitational acceleration of the run, m/s^2.
+        relay_at_rest: The relay-at-rest rule of the run (`exochain.forces.relay.AT_REST`).
     """
 
     figure: str
@@ -76,6 +82,8 @@ class Row:
     locking_value: float | None
     time_to_sync_s: float | None
     agrees: bool
+    g: float
+    relay_at_rest: str = AT_REST
 
     @classmethod
     def from_run(cls, run: ScenarioRun) -> Row:
@@ -92,6 +100,7 @@ class Row:
             locking_value=jsonable(s.locking_value),
             time_to_sync_s=jsonable(s.time_to_sync_s),
             agrees=run.agrees,
+            g=run.chain.g,
         )
 
     def to_dict(self) -> dict[str, Any]:
@@ -141,6 +150,7 @@ def record(run: ScenarioRun) -> dict[str, Any]:
         "params": scenario.paper_params(),
         "coords": list(scenario.coords),
         "relay": list(scenario.relay),
+        "relay_coords": scenario.relay_coords,
         "damping": list(scenario.damping),
         "stiffness": list(scenario.stiffness),
         "q0": list(scenario.q0),
@@ -149,7 +159,13 @@ def record(run: ScenarioRun) -> dict[str, Any]:
         "t_end": scenario.t_end,
         "integrator": scenario.integrator,
         "record_every": scenario.record_every,
-        "forces": "Q_i = relay_i sign(q_i') - damping_i q_i' - stiffness_i q_i (paper coordinates)",
+        "g": run.chain.g,
+        "relay_at_rest": AT_REST,
+        "model_forces": False,  # the model file's own passive forces are left out
+        "forces": (
+            "Q_i = relay_i sign(q_i') - damping_i q_i' - stiffness_i q_i (paper coordinates; "
+            "the relay in relay_coords: joint = on the joint coordinates, q_i' relative)"
+        ),
         "analysis": {
             "pair": list(scenario.pair),
             "method": scenario.method,
@@ -195,7 +211,10 @@ def select(only: Sequence[str] | None) -> tuple[str, ...]:
         return available
     unknown = [name for name in only if name not in available]
     if unknown:
-        raise ScenarioError(f"unknown scenario {unknown[0]!r}; available: {', '.join(available)}")
+        raise ScenarioError(
+            f"unknown scenario {unknown[0]!r}; available: {', '.join(available)}"
+            + did_you_mean(unknown[0], available)
+        )
     return tuple(name for name in available if name in set(only))
 
 
@@ -253,5 +272,6 @@ def reproduce(
                 if str(exc).startswith(name):
                     raise
                 raise type(exc)(f"{name}: {exc}") from None  # the same kind, e.g. OutputError
-    write_files(folder, {"summary.json": json_bytes([row.to_dict() for row in rows])})
+    summary = json_bytes([row.to_dict() for row in rows])
+    write_files(folder, {"summary.json": summary, "summary.md": f"{format_table(rows)}\n".encode()})
     return rows

@@ -18,7 +18,7 @@ import numpy as np
 from exochain._io import atomic_path, to_json, write_text
 from exochain.chain import Chain
 from exochain.errors import ParameterError
-from exochain.simulation import trajectory_file
+from exochain.simulation import motion_file, trajectory_file
 from exochain.simulation.trajectory_file import ARRAYS as _ARRAYS
 
 
@@ -132,12 +132,16 @@ class Trajectory:
         np.savez_compressed(buffer, **self._file_arrays(chain))
         return buffer.getvalue()
 
-    def _file_arrays(self, chain: Chain | None) -> dict[str, Any]:
-        if chain is not None and (self.q.shape[-1], self.v.shape[-1]) != (chain.nq, chain.nv):
+    def _check_fits(self, chain: Chain) -> None:
+        if (self.q.shape[-1], self.v.shape[-1]) != (chain.nq, chain.nv):
             raise ParameterError(
                 f"chain {chain.name!r} (nq={chain.nq}, nv={chain.nv}) does not fit the "
                 f"trajectory (q {self.q.shape}, v {self.v.shape})"
             )
+
+    def _file_arrays(self, chain: Chain | None) -> dict[str, Any]:
+        if chain is not None:
+            self._check_fits(chain)
         arrays = {n: getattr(self, n) for n in _ARRAYS if getattr(self, n) is not None}
         head = trajectory_file.header(self.joint_names, self.paper_names, self.meta, chain)
         arrays["header"] = np.array(to_json(head))
@@ -187,6 +191,34 @@ class Trajectory:
         for row in np.column_stack([self.t, q, v]):
             writer.writerow([repr(float(x)) for x in row])
         return write_text(path, text.getvalue())
+
+    def to_sto(
+        self, path: str | Path, *, chain: Chain, coords: str = "joint", name: str | None = None
+    ) -> Path:
+        """Write the coordinates of a single run as an OpenSim motion file, atomically.
+
+        ``.sto`` and ``.mot`` get OpenSim's storage format (`exochain.simulation.motion_file`:
+        a header with ``inDegrees=yes``, a time column, angles in degrees, translations in
+        metres), ``.csv`` the same columns comma-separated.
+
+        Args:
+            path: The file, ending in ``.sto``, ``.mot`` or ``.csv``.
+            chain: The chain it was recorded on (which coordinates are angles).
+            coords: ``"joint"`` (OpenSim's coordinates are joint angles) or ``"paper"``.
+            name: The file's first line (default: the chain's name).
+
+        Raises:
+            ParameterError: A batch, a chain that does not fit, another suffix, a bad
+                ``coords``.
+            OutputError: ``path`` cannot be written.
+        """
+        if self.batch_size is not None:
+            raise ParameterError("to_sto writes a single run; index the batch first: traj[i]")
+        self._check_fits(chain)
+        text = motion_file.file_text(
+            path, chain, self.t, self.q, self.q_paper, coords=coords, name=name
+        )
+        return write_text(path, text)
 
     def __repr__(self) -> str:
         shape = "x".join(str(s) for s in self.q.shape)

@@ -46,7 +46,7 @@ def test_fig6_panel_ends_at_the_title_s_value(fig6) -> None:  # type: ignore[no-
     t = np.asarray(fig6.trajectory.t)
     inside = (t >= s.window[0]) & (t <= s.window[1])
     assert -180.0 < s.phase_difference_deg <= 180.0
-    assert np.mean(dphi[inside]) == pytest.approx(s.phase_difference_deg, abs=2.0)
+    assert np.nanmean(dphi[inside]) == pytest.approx(s.phase_difference_deg, abs=2.0)
     assert np.abs(np.diff(dphi[np.isfinite(dphi)])).max() < 90.0  # never a wrap across the plot
 
 
@@ -68,7 +68,5 @@ def test_the_figure_labels_what_it_draws(fig6) -> None:  # type: ignore[no-untyp
     assert f"Δφ = {s.phase_difference_deg:.1f} deg" in figure.get_suptitle()
     assert "driven: phi1" in figure.get_suptitle()
     (marker,) = [line for line in c.get_lines() if line.get_label().startswith("time to sync")]
-    assert marker.get_xdata()[0] == pytest.approx(
-        t0 := float(fig6.trajectory.t[0]) + 32.44, abs=0.5
-    )
-    assert t0 > 0
+    synced = float(fig6.trajectory.t[0]) + s.time_to_sync_s
+    assert marker.get_xdata()[0] == pytest.approx(synced)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import math
 from typing import Any
 
@@ -11,13 +10,13 @@ from exochain._io import json_bytes, make_folder, write_files
 from exochain.analysis.modes import ModeAnalysis, normal_modes
 from exochain.chain import Chain
 from exochain.cli.options import TRUST_HELP, assignments, parse_params
-from exochain.errors import ExochainError, ScenarioError
+from exochain.errors import ExochainError, ScenarioError, did_you_mean
 from exochain.forces import Force, Spring, ViscousDamping
 from exochain.models import BUILTIN_MODELS
 from exochain.models.loading import load_model
 from exochain.scenarios.scenario import Scenario, available_scenarios, load_scenario
 from exochain.scenarios.scenario_run import load_chain
-from exochain.scenarios.sweep import resolve
+from exochain.scenarios.stability import with_parameters
 
 NAME = "modes"
 HELP = "normal modes of a scenario's or a model's chain at rest (frequencies, damping, legs)"
@@ -26,6 +25,10 @@ DESCRIPTION: str | None = (
     "mode: frequency, damping ratio, decay rate, how the legs move, the base's share of its "
     "kinetic energy and (for a scenario) the initial state's amplitude in it now and at --at. "
     "With --out, write modes.json."
+)
+EXAMPLES: tuple[str, ...] = (
+    "exochain modes fig4",
+    "exochain modes model2 --set c_x=3000 --q phi1=0.1 --settle",
 )
 
 
@@ -40,14 +43,20 @@ def configure(parser: argparse.ArgumentParser) -> None:
         help="a model parameter, or for a scenario a force symbol (c_x, k1, ...)",
     )
     parser.add_argument(
-        "--q", action="append", default=[], metavar="C=V", help="the configuration (default 0)"
+        "--q",
+        action="append",
+        default=[],
+        metavar="C=V",
+        help="the configuration, m or rad (default: 0)",
     )
     parser.add_argument(
         "--settle", action="store_true", help="at the equilibrium nearest --q (springs sag)"
     )
-    parser.add_argument("--at", type=float, help="amplitudes after this time, s (default t_end)")
+    parser.add_argument(
+        "--at", type=float, help="amplitudes after this time, s (default: the scenario's t_end)"
+    )
     parser.add_argument("--trust-xacro", action="store_true", help=TRUST_HELP)
-    parser.add_argument("--out", help="output folder for modes.json")
+    parser.add_argument("--out", help="output folder for modes.json (default: none written)")
 
 
 def handle(args: argparse.Namespace) -> int:
@@ -77,7 +86,7 @@ def handle(args: argparse.Namespace) -> int:
     )
     _report(analysis, at)
     if args.out is not None:
-        summary = {**analysis.to_dict(), "at": at}
+        summary = {**analysis.to_dict(), "at": at, "g": chain.g}  # relays are left out
         if at is not None:
             summary["amplitudes_at"] = [m.amplitude(at) for m in analysis.modes]
         files = write_files(make_folder(args.out), {"modes.json": json_bytes(summary)})
@@ -102,32 +111,14 @@ def _scenario(source: str) -> Scenario:
 
 
 def _with_params(scenario: Scenario, params: dict[str, Any]) -> Scenario:
-    """The scenario with ``--set`` applied: model parameters, force symbols, initial values.
-
-    A name is a model parameter (``m0``, ``l1``), else anything a sweep axis names (``c_x``,
-    ``k1``, ``damping.phi1``, ``phi1`` for its initial value, ``v0.phi2``).
-    """
-    model = dict(scenario.params)
-    kinds = ("relay", "damping", "stiffness", "q0", "v0")
-    vectors = {kind: list(getattr(scenario, kind)) for kind in kinds}
+    """The scenario with ``--set`` applied (`exochain.scenarios.stability.with_parameters`)."""
     for name, value in params.items():
         if not isinstance(value, float):
             raise ScenarioError(f"--set {name}={value}: accepted: a number")
-        if name in model:
-            model[name] = value
-            continue
-        try:
-            targets = resolve(scenario, name)
-        except ScenarioError:
-            raise ScenarioError(
-                f"--set {name}: unknown for {scenario.name}; accepted: a model parameter "
-                f"({', '.join(sorted(model))}), a force symbol (c_x, k1, ...), a coordinate's "
-                "initial value (phi1, v0.phi1) or KIND.COORD"
-            ) from None
-        for kind, index in targets:
-            vectors[kind][index] = value
-    changes: dict[str, Any] = {kind: tuple(values) for kind, values in vectors.items()}
-    return dataclasses.replace(scenario, params=model, **changes)
+    try:
+        return with_parameters(scenario, params)
+    except ScenarioError as exc:
+        raise ScenarioError(f"--set {exc}") from None
 
 
 def _configuration(chain: Chain, values: dict[str, float]) -> list[float] | None:
@@ -138,6 +129,7 @@ def _configuration(chain: Chain, values: dict[str, float]) -> list[float] | None
     if unknown:
         raise ExochainError(
             f"--q {unknown[0]}: {chain.name} has no such coordinate; accepted: {', '.join(names)}"
+            + did_you_mean(unknown[0], names)
         )
     return [values.get(name, 0.0) for name in names]
 

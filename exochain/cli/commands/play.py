@@ -22,6 +22,10 @@ from exochain.simulation.trajectory import Trajectory, read_trajectory
 NAME = "play"
 HELP = "play a scenario or a trajectory .npz (of reproduce or run) in a browser"
 DESCRIPTION: str | None = None
+EXAMPLES: tuple[str, ...] = (
+    "exochain play fig3 --html fig3.html",
+    "exochain play exochain-output/fig2.npz --serve --open",
+)
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -36,8 +40,10 @@ def configure(parser: argparse.ArgumentParser) -> None:
         "--mp4", metavar="OUT.mp4", help="write an H.264 video: the chain over its phase plot"
     )
     where.add_argument("--gif", metavar="OUT.gif", help="write the same video as an animated GIF")
-    parser.add_argument("--fps", type=float, default=30.0, help="frame rate (30)")
-    parser.add_argument("--speed", type=float, default=1.0, help="simulation seconds per second")
+    parser.add_argument("--fps", type=float, default=30.0, help="frame rate, frames per s")
+    parser.add_argument(
+        "--speed", type=float, default=1.0, help="simulated seconds per wall-clock second"
+    )
     parser.add_argument("--port", type=int, help="web port of --serve (default: the first free)")
     parser.add_argument("--open", action="store_true", help="open a browser (with --serve)")
 
