@@ -48,6 +48,8 @@ from .forces import (
 )
 from .models import BUILTIN_MODELS, example_robot_data_robots
 from .models.loading import load_model
+from .output.notebook import InlinePlayback, show
+from .output.video import write_video
 from .scenarios.scenario import Scenario, available_scenarios, load_scenario
 from .scenarios.scenario_run import ScenarioRun, run_scenario
 from .scenarios.stability import Stability, analyze_orbit
@@ -74,6 +76,7 @@ __all__ = [
     "Flow",
     "Force",
     "Impedance",
+    "InlinePlayback",
     "Integrator",
     "IntrinsicOscillator",
     "MatrixForm",
@@ -126,6 +129,8 @@ __all__ = [
     "normal_modes",
     "open_sweep",
     "run_scenario",
+    "show",
     "simulate",
     "simulate_batch",
+    "write_video",
 ]
