@@ -40,4 +40,6 @@ def test_assistance_comparison_prints_the_table(
     assert "| adaptive-oscillator | oscillator |" in out and "| 1.25 |" in out
     text = readme.read_text()
     assert text.startswith("before\n") and text.endswith("after\n") and "old" not in text
-    assert text.count("| relay | ") == 2
+    # The exoskeleton's relay, once with each person (the person column says "relay" too).
+    rows = [line for line in text.splitlines() if line.startswith("| relay | ")]
+    assert [row.split(" | ")[1] for row in rows] == ["oscillator", "relay"]
