@@ -174,6 +174,7 @@ def run(
         work=integrator.integrates_work,
         states=system.state_size,
         forces=len(system.forces) if force_work else 0,
+        nan=not integrator.refills,
     )
     start = (q.copy(), v.copy())  # a fast path may step in place
     try:

@@ -69,18 +69,25 @@ class Records:
         work: bool,
         states: int = 0,
         forces: int = 0,
+        nan: bool = True,
     ) -> Records:
         """Return uninitialised records for ``batch`` members, ``states`` augmented states.
 
         ``forces`` > 0 (with ``work``) records the work of each of that many forces too.
+        ``nan``: q, v and tau start as NaN, for a divergence's diagnosis, which reads the
+        records written before it, when the integrator does not `replay` them (`refills`).
         """
         records = options.records
+
+        def start(width: int) -> np.ndarray:
+            shape = (batch, records, width)
+            return np.full(shape, np.nan) if nan else np.empty(shape)
+
         return cls(
             t=np.arange(records) * (options.record_every * options.dt),
-            # NaN until written: a divergence's diagnosis reads the records written before it.
-            q=np.full((batch, records, nq), np.nan),
-            v=np.full((batch, records, nv), np.nan),
-            tau=np.full((batch, records, nv), np.nan),
+            q=start(nq),
+            v=start(nv),
+            tau=start(nv),
             work=np.empty((batch, records)) if work else None,
             diverged_from=np.full(batch, records),
             state=np.empty((batch, records, states)) if states else None,
@@ -128,6 +135,8 @@ class Integrator(abc.ABC):
             integrated with the chain; a system with such forces needs it.
         vector_space_only: Whether the configuration must be a vector space (``nq == nv``).
         force_work: Whether the work of each force is recorded too (`Records.force_work`).
+        refills: Whether `replay` rewrites the records after a divergence (so they need not
+            start as NaN: a NaN fill is a single-threaded pass over every record).
     """
 
     name: ClassVar[str]
@@ -137,6 +146,7 @@ class Integrator(abc.ABC):
     integrates_state: ClassVar[bool] = False
     force_work: bool = False
     vector_space_only: ClassVar[bool] = False
+    refills: ClassVar[bool] = False
 
     @abc.abstractmethod
     def run(self, run: Run, q: np.ndarray, v: np.ndarray) -> str:
@@ -164,6 +174,8 @@ def integrate_positions(system: System, q: np.ndarray, dq: np.ndarray) -> np.nda
 
 class FixedStep(Integrator):
     """An integrator that advances every member by one step of ``dt`` at a time."""
+
+    refills = True
 
     @abc.abstractmethod
     def step(
