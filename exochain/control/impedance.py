@@ -24,7 +24,19 @@ def _finite(**values: float) -> None:
             raise ParameterError(f"{name}={value!r}; accepted: a finite number")
 
 
-class Impedance(Controller):
+class _Memoryless(Controller):
+    """A controller whose law has no state of its own (only the `Controller` meters)."""
+
+    def internal_names(self) -> tuple[str, ...]:
+        """None: a memoryless law."""
+        return ()
+
+    def initial_internal(self) -> np.ndarray:
+        """An empty (B, 0) state."""
+        return np.zeros((self.batch, 0))
+
+
+class Impedance(_Memoryless):
     """A virtual spring-damper ``tau = -K (theta - theta_0) - B theta'`` at each joint.
 
     Args:
@@ -53,14 +65,6 @@ class Impedance(Controller):
         _finite(rest=rest)
         self.rest = float(rest)
 
-    def internal_names(self) -> tuple[str, ...]:
-        """None: a memoryless law."""
-        return ()
-
-    def initial_internal(self) -> np.ndarray:
-        """An empty (B, 0) state."""
-        return np.zeros((self.batch, 0))
-
     def law(
         self, t: float, x: np.ndarray, angle: np.ndarray, rate: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
@@ -74,7 +78,7 @@ class Impedance(Controller):
         )
 
 
-class RelayController(Controller):
+class RelayController(_Memoryless):
     """The paper's relay on measured rates, ``tau = E tanh(theta' / eps)``.
 
     Args:
@@ -100,14 +104,6 @@ class RelayController(Controller):
         if not (np.isfinite(eps) and eps > 0):
             raise ParameterError(f"eps={eps!r}; accepted: a finite number > 0 rad/s")
         self.eps = float(eps)
-
-    def internal_names(self) -> tuple[str, ...]:
-        """None: a memoryless law."""
-        return ()
-
-    def initial_internal(self) -> np.ndarray:
-        """An empty (B, 0) state."""
-        return np.zeros((self.batch, 0))
 
     def law(
         self, t: float, x: np.ndarray, angle: np.ndarray, rate: np.ndarray
