@@ -27,6 +27,7 @@ from exochain.analysis.modes import normal_modes
 from exochain.analysis.orbits import PeriodicOrbit, find_orbit, guess_state, relay_amplitude
 from exochain.errors import OrbitError, ScenarioError, did_you_mean
 from exochain.limits import check_memory
+from exochain.scenarios.members import MODEL, model_names
 from exochain.scenarios.scenario import FORCE_KINDS, SYMBOLS, Scenario
 from exochain.scenarios.scenario_run import load_chain, paper_forces, simulate_scenario
 from exochain.scenarios.sweep import resolve
@@ -50,9 +51,6 @@ def with_parameters(scenario: Scenario, params: Mapping[str, float]) -> Scenario
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise ScenarioError(f"{name}={value}: accepted: a number")
         for part in name.split("+"):
-            if part in model:
-                model[part] = float(value)
-                continue
             try:
                 targets = resolve(scenario, part)
             except ScenarioError:
@@ -63,7 +61,10 @@ def with_parameters(scenario: Scenario, params: Mapping[str, float]) -> Scenario
                     + did_you_mean(part, [*model, *scenario.coords, *_symbols(scenario)])
                 ) from None
             for kind, index in targets:
-                vectors[kind][index] = float(value)
+                if kind == MODEL:
+                    model[model_names(scenario)[index]] = float(value)
+                else:
+                    vectors[kind][index] = float(value)
     changes: dict[str, Any] = {kind: tuple(values) for kind, values in vectors.items()}
     return dataclasses.replace(scenario, params=model, **changes)
 
