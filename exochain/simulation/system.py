@@ -117,12 +117,11 @@ class System:
         # The internal states of stateful forces (controllers), side by side: force index ->
         # its columns of the augmented state ``z`` (B, state_size).
         self.state_slices: dict[int, slice] = {}
+        self.state_size = 0
         for index, force in enumerate(self.forces):
-            size = force.state_size()
-            if size:
-                start = sum(s.stop - s.start for s in self.state_slices.values())
-                self.state_slices[index] = slice(start, start + size)
-        self.state_size = sum(s.stop - s.start for s in self.state_slices.values())
+            if size := force.state_size():
+                self.state_slices[index] = slice(self.state_size, self.state_size + size)
+                self.state_size += size
 
     def _hard_relays(self) -> list[HardRelay]:
         hard = []
